@@ -1,0 +1,120 @@
+//! A fixed-size error-state Kalman filter core: covariance propagation and the
+//! Joseph-form measurement update, generic over state and measurement sizes.
+//! Equations (K.1)-(K.4) in `docs/filter.md`.
+use nalgebra::{SMatrix, SVector};
+
+/// Covariance and the operations on it. The error state itself is kept at
+/// zero between updates (closed-loop feedback); `update` returns the estimate.
+#[derive(Debug, Clone)]
+pub struct Kf<const N: usize> {
+    /// Error-state covariance.
+    pub p: SMatrix<f64, N, N>,
+}
+
+/// Outcome of one measurement update.
+#[derive(Debug, Clone, Copy)]
+pub struct UpdateOutcome<const N: usize> {
+    /// Estimated error state (to be fed back and then reset to zero).
+    pub dx: SVector<f64, N>,
+    /// Normalised innovation squared `r^T S^-1 r`.
+    pub nis: f64,
+}
+
+impl<const N: usize> Kf<N> {
+    /// From an initial covariance.
+    pub fn new(p: SMatrix<f64, N, N>) -> Self {
+        Self { p }
+    }
+
+    /// `P = Phi P Phi^T + Qd`, eq. (K.1), then symmetrise.
+    pub fn predict(&mut self, phi: &SMatrix<f64, N, N>, qd: &SMatrix<f64, N, N>) {
+        self.p = phi * self.p * phi.transpose() + qd;
+        self.symmetrise();
+    }
+
+    /// Innovation covariance `S = H P H^T + R` and the NIS of `z`, without updating.
+    pub fn nis<const M: usize>(
+        &self,
+        z: &SVector<f64, M>,
+        h: &SMatrix<f64, M, N>,
+        r: &SMatrix<f64, M, M>,
+    ) -> Option<f64> {
+        let s = h * self.p * h.transpose() + r;
+        let s_inv = s.try_inverse()?;
+        Some((z.transpose() * s_inv * z)[(0, 0)])
+    }
+
+    /// Joseph-form update with measurement `z = H dx + v`, `v ~ N(0, R)`,
+    /// eq. (K.2)-(K.4). Returns `None` (state untouched) if `S` is singular.
+    pub fn update<const M: usize>(
+        &mut self,
+        z: &SVector<f64, M>,
+        h: &SMatrix<f64, M, N>,
+        r: &SMatrix<f64, M, M>,
+    ) -> Option<UpdateOutcome<N>> {
+        let pht = self.p * h.transpose();
+        let s = h * pht + r;
+        let s_inv = s.try_inverse()?;
+        let k = pht * s_inv; // eq. (K.2)
+        let dx = k * z; // eq. (K.3)
+        let nis = (z.transpose() * s_inv * z)[(0, 0)];
+        let ikh = SMatrix::<f64, N, N>::identity() - k * h;
+        self.p = ikh * self.p * ikh.transpose() + k * r * k.transpose(); // eq. (K.4)
+        self.symmetrise();
+        Some(UpdateOutcome { dx, nis })
+    }
+
+    /// Force exact symmetry (rounding in the products breaks it slightly).
+    pub fn symmetrise(&mut self) {
+        self.p = 0.5 * (self.p + self.p.transpose());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Matrix3, Vector1, Vector3};
+    use proptest::prelude::*;
+
+    #[test]
+    fn scalar_update_matches_closed_form() {
+        let mut kf = Kf::<1>::new(SMatrix::<f64, 1, 1>::new(4.0));
+        let out = kf
+            .update(&Vector1::new(2.0), &SMatrix::<f64, 1, 1>::new(1.0), &SMatrix::<f64, 1, 1>::new(1.0))
+            .unwrap();
+        // K = 4/5, dx = 1.6, P = 4 * 1/5 = 0.8, NIS = 4/5.
+        assert!((out.dx[0] - 1.6).abs() < 1e-12);
+        assert!((kf.p[(0, 0)] - 0.8).abs() < 1e-12);
+        assert!((out.nis - 0.8).abs() < 1e-12);
+    }
+
+    proptest! {
+        #[test]
+        fn joseph_update_keeps_p_symmetric_psd(
+            a in prop::array::uniform9(-1.0f64..1.0),
+            hrow in prop::array::uniform6(-2.0f64..2.0),
+            rdiag in prop::array::uniform2(1e-6f64..1.0),
+        ) {
+            let a = Matrix3::from_row_slice(&a);
+            let p0 = a * a.transpose() + Matrix3::identity() * 1e-9;
+            let mut kf = Kf::<3>::new(p0);
+            let h = SMatrix::<f64, 2, 3>::from_row_slice(&hrow);
+            let r = Matrix2::from_diagonal(&nalgebra::Vector2::new(rdiag[0], rdiag[1]));
+            if kf.update(&nalgebra::Vector2::new(0.1, -0.2), &h, &r).is_some() {
+                prop_assert!((kf.p - kf.p.transpose()).norm() == 0.0);
+                let eig = kf.p.symmetric_eigenvalues();
+                prop_assert!(eig.iter().all(|&e| e > -1e-12), "{:?}", eig);
+                // The update never increases the variance of any state.
+                for i in 0..3 { prop_assert!(kf.p[(i, i)] <= p0[(i, i)] + 1e-12); }
+            }
+        }
+    }
+
+    #[test]
+    fn predict_adds_process_noise() {
+        let mut kf = Kf::<3>::new(Matrix3::identity());
+        kf.predict(&Matrix3::identity(), &(Matrix3::identity() * 0.5));
+        assert!((kf.p - Matrix3::identity() * 1.5).norm() < 1e-15);
+        let _ = Vector3::<f64>::zeros();
+    }
+}

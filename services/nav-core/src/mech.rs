@@ -1,0 +1,126 @@
+//! ENU strapdown mechanisation at the IMU rate from increments, with
+//! one-plus-previous-sample ("two-sample") coning and sculling compensation,
+//! after Savage (1998) and Shin (2001) as used by KF-GINS, rewritten for an
+//! ENU navigation frame. Equations: `docs/earth-and-mechanisation.md` (M.1)-(M.8).
+use crate::earth;
+use crate::rotation::skew;
+use crate::types::{Geodetic, ImuIncrement, Mat3, NavState, Vec3};
+use nalgebra::UnitQuaternion;
+
+/// The strapdown integrator. Holds the state and the previous epoch's
+/// increments and velocity (needed by the compensation terms and the
+/// mid-interval extrapolation). No allocation.
+#[derive(Debug, Clone)]
+pub struct Strapdown {
+    state: NavState,
+    prev: Option<ImuIncrement>,
+    v_prev_n: Vec3,
+}
+
+impl Strapdown {
+    /// Start from a known state.
+    pub fn new(state: NavState) -> Self {
+        Self {
+            state,
+            prev: None,
+            v_prev_n: state.v_n,
+        }
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &NavState {
+        &self.state
+    }
+
+    /// Replace the state (closed-loop feedback). The compensation history is kept.
+    pub fn set_state(&mut self, s: NavState) {
+        // Keep the extrapolation consistent with the corrected velocity.
+        self.v_prev_n += s.v_n - self.state.v_n;
+        self.state = s;
+    }
+
+    /// Forget the previous epoch (after a data gap the coning/sculling terms
+    /// and the velocity extrapolation would use stale values).
+    pub fn reset_history(&mut self) {
+        self.prev = None;
+        self.v_prev_n = self.state.v_n;
+    }
+
+    /// Advance by one IMU epoch whose increments have already been corrected
+    /// for sensor errors. The caller validates the sample (finite, dt > 0).
+    pub fn update(&mut self, inc: &ImuIncrement) {
+        let dt = inc.dt_s;
+        let dth = inc.d_theta_b;
+        let dv = inc.d_v_b;
+        // Without a previous sample the cross terms vanish (prev = current).
+        let (dth_p, dv_p) = match &self.prev {
+            Some(p) => (p.d_theta_b, p.d_v_b),
+            None => (dth, dv),
+        };
+        let s0 = self.state;
+        let c_nb0 = s0.c_nb();
+
+        // --- velocity, eq. (M.1)-(M.4) ---
+        // Mid-interval extrapolation of velocity and position, eq. (M.1).
+        let v_mid = 1.5 * s0.v_n - 0.5 * self.v_prev_n;
+        let pos_mid = advance(&s0.pos, &v_mid, 0.5 * dt);
+        let w_ie = earth::w_ie_n(pos_mid.lat_rad);
+        let w_en = earth::w_en_n(&pos_mid, &v_mid);
+        let zeta = (w_ie + w_en) * dt;
+        // Rotation and sculling compensated specific-force increment, eq. (M.2).
+        let dv_f_b = dv + 0.5 * dth.cross(&dv) + (dth_p.cross(&dv) + dv_p.cross(&dth)) / 12.0;
+        // n-frame rotation over the interval, eq. (M.3).
+        let dv_f_n = (Mat3::identity() - 0.5 * skew(&zeta)) * c_nb0 * dv_f_b;
+        // Gravity and Coriolis, eq. (M.4).
+        let dv_gcor = (earth::g_n(&pos_mid) - (2.0 * w_ie + w_en).cross(&v_mid)) * dt;
+        let v1 = s0.v_n + dv_f_n + dv_gcor;
+
+        // --- position, eq. (M.5): mean velocity over the interval ---
+        let v_avg = 0.5 * (s0.v_n + v1);
+        let pos1 = advance(&s0.pos, &v_avg, dt);
+
+        // --- attitude, eq. (M.6)-(M.8) ---
+        // Body rotation vector with coning compensation, eq. (M.6).
+        let phi_b = dth + dth_p.cross(&dth) / 12.0;
+        let q_bb = UnitQuaternion::from_scaled_axis(phi_b);
+        // n-frame rotation with the updated mid-interval velocity and position, eq. (M.7).
+        let pos_m2 = Geodetic {
+            lat_rad: 0.5 * (s0.pos.lat_rad + pos1.lat_rad),
+            lon_rad: 0.5 * (s0.pos.lon_rad + pos1.lon_rad),
+            h_m: 0.5 * (s0.pos.h_m + pos1.h_m),
+        };
+        let zeta2 = (earth::w_ie_n(pos_m2.lat_rad) + earth::w_en_n(&pos_m2, &v_avg)) * dt;
+        let q_nn = UnitQuaternion::from_scaled_axis(-zeta2);
+        // eq. (M.8)
+        let mut q1 = q_nn * s0.q_nb * q_bb;
+        q1.renormalize();
+
+        self.v_prev_n = s0.v_n;
+        self.prev = Some(*inc);
+        self.state = NavState {
+            t_s: inc.t_s,
+            q_nb: q1,
+            v_n: v1,
+            pos: pos1,
+        };
+    }
+}
+
+/// Advance a position by a constant velocity over `dt` with the radii at the
+/// mid-point (second-order accurate), eq. (M.5).
+pub fn advance(pos: &Geodetic, v_n: &Vec3, dt: f64) -> Geodetic {
+    let h1 = pos.h_m + v_n[2] * dt;
+    let h_mid = 0.5 * (pos.h_m + h1);
+    let r0 = earth::radii(pos.lat_rad);
+    let lat_mid = pos.lat_rad + 0.5 * v_n[1] * dt / (r0.rm + h_mid);
+    let r = earth::radii(lat_mid);
+    let lat1 = pos.lat_rad + v_n[1] * dt / (r.rm + h_mid);
+    let lat_m = 0.5 * (pos.lat_rad + lat1);
+    let rn = earth::radii(lat_m).rn;
+    let lon1 = pos.lon_rad + v_n[0] * dt / ((rn + h_mid) * lat_m.cos());
+    Geodetic {
+        lat_rad: lat1,
+        lon_rad: lon1,
+        h_m: h1,
+    }
+}

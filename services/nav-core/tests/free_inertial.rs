@@ -1,0 +1,48 @@
+//! Free-inertial navigation on error-free simulated data, started from the
+//! true state: what remains is the mechanisation's own algorithmic error.
+use nav_core::earth;
+use nav_core::mech::Strapdown;
+use nav_core::NavState;
+use nav_sim::{drives, simulate, ImuErrors, SimConfig};
+
+fn run(profile: &nav_sim::profile::Profile) -> (f64, f64, f64) {
+    let mut cfg = SimConfig::paper(7);
+    cfg.imu = ImuErrors::none();
+    let rec = simulate(profile, &cfg);
+    let t0 = &rec.truth[0];
+    let mut sd = Strapdown::new(NavState {
+        t_s: 0.0,
+        q_nb: nalgebra::UnitQuaternion::from_matrix(&t0.c_nb),
+        v_n: t0.v_b_n,
+        pos: t0.pos_b,
+    });
+    let mut max_h: f64 = 0.0;
+    for (k, inc) in rec.imu.iter().enumerate() {
+        sd.update(inc);
+        let tr = &rec.truth[k + 1];
+        max_h = max_h.max(earth::horizontal_distance(&tr.pos_b, &sd.state().pos));
+    }
+    let tr = rec.truth.last().unwrap();
+    let s = sd.state();
+    let end_h = earth::horizontal_distance(&tr.pos_b, &s.pos);
+    let att = nav_core::rotation::mat_to_rotvec(&(s.c_nb() * tr.c_nb.transpose())).norm();
+    println!(
+        "free inertial, {:.0} s, {:.0} m travelled: horizontal error end {:.4} m, max {:.4} m; vertical {:.4} m; velocity {:.2e} m/s; attitude {:.2e} rad",
+        rec.imu.len() as f64 / 200.0,
+        rec.distance_m(),
+        end_h,
+        max_h,
+        s.pos.h_m - tr.pos_b.h_m,
+        (s.v_n - tr.v_b_n).norm(),
+        att
+    );
+    (end_h, max_h, att)
+}
+
+#[test]
+fn free_inertial_40_min_paper_drive_error_free() {
+    let (end_h, max_h, att) = run(&drives::paper_drive(30.0));
+    assert!(end_h < 0.05, "final horizontal error {end_h} m >= 0.05 m");
+    assert!(max_h < 0.05, "max horizontal error {max_h} m");
+    assert!(att < 1e-7, "attitude error {att} rad");
+}
