@@ -8,7 +8,12 @@ use nav_sim::{drives, simulate, SimConfig};
 fn bench(c: &mut Criterion) {
     let rec = simulate(&drives::short_drive(5.0, 30.0), &SimConfig::paper(1));
     let t0 = &rec.truth[0];
-    let s0 = NavState { t_s: 0.0, q_nb: nalgebra::UnitQuaternion::from_matrix(&t0.c_nb), v_n: t0.v_b_n, pos: t0.pos_b };
+    let s0 = NavState {
+        t_s: 0.0,
+        q_nb: nalgebra::UnitQuaternion::from_matrix(&t0.c_nb),
+        v_n: t0.v_b_n,
+        pos: t0.pos_b,
+    };
     let n = rec.imu.len();
     let mut g = c.benchmark_group("imu_epoch");
     g.throughput(Throughput::Elements(n as u64));

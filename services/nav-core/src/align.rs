@@ -51,8 +51,11 @@ impl CoarseAccumulator {
             let u3 = u1.cross(&u2);
             Some(Mat3::from_columns(&[u1, u2, u3]))
         };
-        let tn = triad(&f_n, &w_n).ok_or(NavError::Alignment("degenerate Earth geometry (pole?)"))?;
-        let tb = triad(&f_b, &w_b).ok_or(NavError::Alignment("specific force or rate degenerate (not static?)"))?;
+        let tn =
+            triad(&f_n, &w_n).ok_or(NavError::Alignment("degenerate Earth geometry (pole?)"))?;
+        let tb = triad(&f_b, &w_b).ok_or(NavError::Alignment(
+            "specific force or rate degenerate (not static?)",
+        ))?;
         Ok(tn * tb.transpose())
     }
 }
@@ -79,13 +82,22 @@ pub struct FineAlignConfig {
 impl Default for FineAlignConfig {
     fn default() -> Self {
         Self {
-            noise: ImuNoise::navigation_grade(),
+            // Biases are random constants over a 15-minute static alignment: a
+            // random walk here would let the (unobservable) split between
+            // horizontal tilt and horizontal accelerometer bias wander with
+            // the noise (measured: up to 10 arcsec of extra level error).
+            noise: ImuNoise {
+                gyro_bias_rw: 0.0,
+                accel_bias_rw: 0.0,
+                ..ImuNoise::navigation_grade()
+            },
             zupt_sigma_mps: 1e-3,
             zupt_every: 10,
             sigma_level_rad: 0.1f64.to_radians(),
             sigma_heading_rad: 1.0f64.to_radians(),
-            sigma_gyro_bias: 0.05f64.to_radians() / 3600.0,
-            sigma_accel_bias: 1e-4 * earth::G0,
+            // Priors = the IMU's specified bias stability (navigation grade).
+            sigma_gyro_bias: 0.03f64.to_radians() / 3600.0,
+            sigma_accel_bias: 5e-5 * earth::G0,
         }
     }
 }
@@ -167,7 +179,8 @@ impl FineAlign {
     fn zupt(&mut self) {
         let z: SVector<f64, 3> = self.sd.state().v_n;
         let mut h = SMatrix::<f64, 3, { idx::N_SINS }>::zeros();
-        h.fixed_view_mut::<3, 3>(0, at(idx::VEL)).copy_from(&Mat3::identity());
+        h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
+            .copy_from(&Mat3::identity());
         let r = Mat3::identity() * self.cfg.zupt_sigma_mps.powi(2);
         if let Some(out) = self.kf.update(&z, &h, &r) {
             let s = feedback(self.sd.state(), &out.dx.fixed_rows::<15>(0).into_owned());

@@ -58,7 +58,8 @@ pub fn gravity_partials(lat_rad: f64, h_m: f64) -> (f64, f64) {
     let s2 = s * s;
     let w = 1.0 - E2 * s2;
     let g0 = GAMMA_E * (1.0 + SOMIGLIANA_K * s2) / w.sqrt();
-    let dg0_ds2 = GAMMA_E * (SOMIGLIANA_K / w.sqrt() + (1.0 + SOMIGLIANA_K * s2) * 0.5 * E2 / (w * w.sqrt()));
+    let dg0_ds2 =
+        GAMMA_E * (SOMIGLIANA_K / w.sqrt() + (1.0 + SOMIGLIANA_K * s2) * 0.5 * E2 / (w * w.sqrt()));
     let ds2_dl = 2.0 * s * c;
     let hc = 1.0 - 2.0 / A * (1.0 + F + GRAV_M - 2.0 * F * s2) * h_m + 3.0 * h_m * h_m / (A * A);
     let dhc_ds2 = 2.0 / A * 2.0 * F * h_m;
@@ -87,7 +88,11 @@ pub fn w_en_n(pos: &Geodetic, v_n: &Vec3) -> Vec3 {
     let r = radii(pos.lat_rad);
     let rmh = r.rm + pos.h_m;
     let rnh = r.rn + pos.h_m;
-    Vec3::new(-v_n[1] / rmh, v_n[0] / rnh, v_n[0] * pos.lat_rad.tan() / rnh)
+    Vec3::new(
+        -v_n[1] / rmh,
+        v_n[0] / rnh,
+        v_n[0] * pos.lat_rad.tan() / rnh,
+    )
 }
 
 /// Rate of change of `[lat, lon, h]` for a velocity, eq. (E.5).
@@ -212,7 +217,12 @@ mod tests {
 
     #[test]
     fn ecef_round_trip() {
-        for &(la, lo, h) in &[(28.2, 112.9, 50.0), (-45.0, -170.0, 3000.0), (89.9, 0.0, -10.0), (0.0, 0.0, 0.0)] {
+        for &(la, lo, h) in &[
+            (28.2, 112.9, 50.0),
+            (-45.0, -170.0, 3000.0),
+            (89.9, 0.0, -10.0),
+            (0.0, 0.0, 0.0),
+        ] {
             let p = Geodetic::from_deg(la, lo, h);
             let q = from_ecef(&to_ecef(&p));
             assert!((q.lat_rad - p.lat_rad).abs() < 1e-13);

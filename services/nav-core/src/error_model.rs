@@ -67,7 +67,17 @@ pub fn earth_partials(pos: &Geodetic, v_n: &Vec3) -> EarthPartials {
     let (dg_dl, dg_dh) = earth::gravity_partials(pos.lat_rad, pos.h_m);
     EarthPartials {
         dwie_dp: Mat3::new(0.0, 0.0, 0.0, -w * sl, 0.0, 0.0, w * cl, 0.0, 0.0),
-        dwen_dv: Mat3::new(0.0, -1.0 / rmh, 0.0, 1.0 / rnh, 0.0, 0.0, tl / rnh, 0.0, 0.0),
+        dwen_dv: Mat3::new(
+            0.0,
+            -1.0 / rmh,
+            0.0,
+            1.0 / rnh,
+            0.0,
+            0.0,
+            tl / rnh,
+            0.0,
+            0.0,
+        ),
         dwen_dp: Mat3::new(
             0.0,
             0.0,
@@ -110,14 +120,24 @@ pub fn f_matrix(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Mat15 {
     let d = earth_partials(pos, v_n);
     let vx = skew(v_n);
     let mut f = Mat15::zeros();
-    let (p, v, q, g, a) = (at(idx::PHI), at(idx::VEL), at(idx::POS), at(idx::BG), at(idx::BA));
-    f.fixed_view_mut::<3, 3>(p, p).copy_from(&(-skew(&(w_ie + w_en))));
+    let (p, v, q, g, a) = (
+        at(idx::PHI),
+        at(idx::VEL),
+        at(idx::POS),
+        at(idx::BG),
+        at(idx::BA),
+    );
+    f.fixed_view_mut::<3, 3>(p, p)
+        .copy_from(&(-skew(&(w_ie + w_en))));
     f.fixed_view_mut::<3, 3>(p, v).copy_from(&d.dwen_dv);
-    f.fixed_view_mut::<3, 3>(p, q).copy_from(&(d.dwie_dp + d.dwen_dp));
+    f.fixed_view_mut::<3, 3>(p, q)
+        .copy_from(&(d.dwie_dp + d.dwen_dp));
     f.fixed_view_mut::<3, 3>(p, g).copy_from(&(-c_nb));
     f.fixed_view_mut::<3, 3>(v, p).copy_from(&skew(f_n));
-    f.fixed_view_mut::<3, 3>(v, v).copy_from(&(vx * d.dwen_dv - skew(&(2.0 * w_ie + w_en))));
-    f.fixed_view_mut::<3, 3>(v, q).copy_from(&(vx * (2.0 * d.dwie_dp + d.dwen_dp) + d.dg_dp));
+    f.fixed_view_mut::<3, 3>(v, v)
+        .copy_from(&(vx * d.dwen_dv - skew(&(2.0 * w_ie + w_en))));
+    f.fixed_view_mut::<3, 3>(v, q)
+        .copy_from(&(vx * (2.0 * d.dwie_dp + d.dwen_dp) + d.dg_dp));
     f.fixed_view_mut::<3, 3>(v, a).copy_from(c_nb);
     f.fixed_view_mut::<3, 3>(q, v).copy_from(&d.dprate_dv);
     f.fixed_view_mut::<3, 3>(q, q).copy_from(&d.dprate_dp);

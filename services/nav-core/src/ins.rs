@@ -39,7 +39,12 @@ impl InsConfig {
 
     /// Check ranges; the error names the field.
     pub fn validate(&self) -> Result<(), NavError> {
-        let bad = |field: &'static str, reason: &str| Err(NavError::Config { field, reason: reason.into() });
+        let bad = |field: &'static str, reason: &str| {
+            Err(NavError::Config {
+                field,
+                reason: reason.into(),
+            })
+        };
         if !self.init_pos.is_finite() || self.init_pos.lat_rad.abs() > 1.5 {
             return bad("init_pos", "latitude must be finite and within +/-86 deg");
         }
@@ -92,7 +97,10 @@ pub struct InsState {
 enum Stage {
     Coarse(CoarseAccumulator),
     Fine(Box<FineAlign>),
-    Nav { sd: Strapdown, kf: Kf<{ crate::idx::N_SINS }> },
+    Nav {
+        sd: Strapdown,
+        kf: Kf<{ crate::idx::N_SINS }>,
+    },
 }
 
 /// The inertial navigator with its static alignment.
@@ -128,14 +136,24 @@ impl Ins {
     /// Check a sample before it may touch any state.
     fn check(&self, s: &ImuIncrement) -> Result<(), NavError> {
         if !s.is_finite() {
-            return Err(NavError::NonFinite { what: "IMU sample", t_s: s.t_s });
+            return Err(NavError::NonFinite {
+                what: "IMU sample",
+                t_s: s.t_s,
+            });
         }
         if !(s.dt_s > 0.0 && s.dt_s <= self.cfg.max_dt_s) {
-            return Err(NavError::BadInterval { t_s: s.t_s, dt_s: s.dt_s, max_s: self.cfg.max_dt_s });
+            return Err(NavError::BadInterval {
+                t_s: s.t_s,
+                dt_s: s.dt_s,
+                max_s: self.cfg.max_dt_s,
+            });
         }
         if let Some(prev) = self.last_t_s {
             if s.t_s <= prev {
-                return Err(NavError::NonMonotonic { t_s: s.t_s, prev_s: prev });
+                return Err(NavError::NonMonotonic {
+                    t_s: s.t_s,
+                    prev_s: prev,
+                });
             }
         }
         Ok(())
@@ -165,7 +183,10 @@ impl Ins {
                 self.bias_g_b = fine.bias_g_b;
                 self.bias_a_b = fine.bias_a_b;
                 if elapsed >= self.cfg.static_s - 1e-9 {
-                    let Stage::Fine(fine) = std::mem::replace(&mut self.stage, Stage::Coarse(CoarseAccumulator::default())) else {
+                    let Stage::Fine(fine) = std::mem::replace(
+                        &mut self.stage,
+                        Stage::Coarse(CoarseAccumulator::default()),
+                    ) else {
                         unreachable!("matched Fine above")
                     };
                     let (sd, p, bg, ba) = fine.into_parts();

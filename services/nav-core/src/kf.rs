@@ -80,7 +80,11 @@ mod tests {
     fn scalar_update_matches_closed_form() {
         let mut kf = Kf::<1>::new(SMatrix::<f64, 1, 1>::new(4.0));
         let out = kf
-            .update(&Vector1::new(2.0), &SMatrix::<f64, 1, 1>::new(1.0), &SMatrix::<f64, 1, 1>::new(1.0))
+            .update(
+                &Vector1::new(2.0),
+                &SMatrix::<f64, 1, 1>::new(1.0),
+                &SMatrix::<f64, 1, 1>::new(1.0),
+            )
             .unwrap();
         // K = 4/5, dx = 1.6, P = 4 * 1/5 = 0.8, NIS = 4/5.
         assert!((out.dx[0] - 1.6).abs() < 1e-12);

@@ -66,7 +66,11 @@ impl SimConfig {
     }
 
     fn mounting(&self) -> Mounting {
-        Mounting { l_bg_m: self.l_bg_m, l_mg_m: self.l_mg_m, c_mb: self.c_mb() }
+        Mounting {
+            l_bg_m: self.l_bg_m,
+            l_mg_m: self.l_mg_m,
+            c_mb: self.c_mb(),
+        }
     }
 }
 
@@ -146,7 +150,10 @@ impl Recording {
 
 /// Simulate a drive. Deterministic for a given profile and configuration.
 pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
-    assert!(cfg.substeps >= 2 && cfg.substeps % 2 == 0, "substeps must be even and >= 2");
+    assert!(
+        cfg.substeps >= 2 && cfg.substeps % 2 == 0,
+        "substeps must be even and >= 2"
+    );
     let mount = cfg.mounting();
     let dt = 1.0 / cfg.imu_rate_hz;
     let n = (profile.duration_s() / dt).round() as usize;
@@ -179,7 +186,13 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
             let tj = t0 + (j - 1) as f64 * h;
             pos_g = truth::rk4_step(profile, tj, h, &pos_g);
             node = truth::node(profile, &mount, t0 + j as f64 * h, &pos_g);
-            let w = if j == k_sub { 1.0 } else if j % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if j == k_sub {
+                1.0
+            } else if j % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             dth += node.w_ib_b * (w * h / 3.0);
             dv += node.f_b * (w * h / 3.0);
         }
@@ -211,7 +224,10 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
             let v_om = truth::v_om_m(profile, &mount, t, &tr.pos_g);
             let true_speed = (1.0 + cfg.ldv.dk) * v_om[1];
             let noise: f64 = StandardNormal.sample(&mut rng_l);
-            ldv.push(LdvReading { t_s: t, speed_mps: true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs() });
+            ldv.push(LdvReading {
+                t_s: t,
+                speed_mps: true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs(),
+            });
         }
         j += 1;
     }
@@ -224,10 +240,23 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
         .step_by(every)
         .map(|tr| {
             let mut g = || -> f64 { StandardNormal.sample(&mut rng_r) };
-            let d = Vec3::new(g() * cfg.reference.sigma_h_m, g() * cfg.reference.sigma_h_m, g() * cfg.reference.sigma_v_m);
-            RefFix { t_s: tr.t_s, pos: earth::offset_to_geodetic(&tr.pos_b, &d) }
+            let d = Vec3::new(
+                g() * cfg.reference.sigma_h_m,
+                g() * cfg.reference.sigma_h_m,
+                g() * cfg.reference.sigma_v_m,
+            );
+            RefFix {
+                t_s: tr.t_s,
+                pos: earth::offset_to_geodetic(&tr.pos_b, &d),
+            }
         })
         .collect();
 
-    Recording { config: *cfg, imu, truth: truth_v, ldv, reference }
+    Recording {
+        config: *cfg,
+        imu,
+        truth: truth_v,
+        ldv,
+        reference,
+    }
 }

@@ -116,7 +116,9 @@ impl Profile {
     pub fn w_nm_m(k: &Kin) -> Vec3 {
         let ry = nav_core::rotation::rot_y(k.euler.roll);
         let rx = nav_core::rotation::rot_x(k.euler.pitch);
-        ry.transpose() * (rx.transpose() * Vec3::new(0.0, 0.0, k.euler_rate.yaw) + Vec3::new(k.euler_rate.pitch, 0.0, 0.0))
+        ry.transpose()
+            * (rx.transpose() * Vec3::new(0.0, 0.0, k.euler_rate.yaw)
+                + Vec3::new(k.euler_rate.pitch, 0.0, 0.0))
             + Vec3::new(0.0, k.euler_rate.roll, 0.0)
     }
 }
@@ -144,15 +146,30 @@ impl ProfileBuilder {
     }
 
     fn push(mut self, s: Segment) -> Self {
-        assert!(s.duration_s > 0.0, "segment '{}' needs a positive duration", s.label);
+        assert!(
+            s.duration_s > 0.0,
+            "segment '{}' needs a positive duration",
+            s.label
+        );
         self.speed += s.d_speed_mps;
-        assert!(self.speed >= -1e-12, "segment '{}' makes the speed negative", s.label);
+        assert!(
+            self.speed >= -1e-12,
+            "segment '{}' makes the speed negative",
+            s.label
+        );
         self.segs.push(s);
         self
     }
 
     fn plain(label: &'static str, duration_s: f64) -> Segment {
-        Segment { label, duration_s, d_speed_mps: 0.0, d_yaw_rad: 0.0, pitch_peak_rad: 0.0, roll_peak_rad: 0.0 }
+        Segment {
+            label,
+            duration_s,
+            d_speed_mps: 0.0,
+            d_yaw_rad: 0.0,
+            pitch_peak_rad: 0.0,
+            roll_peak_rad: 0.0,
+        }
     }
 
     /// Standing still (speed must be zero).
@@ -168,7 +185,10 @@ impl ProfileBuilder {
 
     /// Change speed by `dv` (negative = brake).
     pub fn accelerate(self, duration_s: f64, dv: f64) -> Self {
-        self.push(Segment { d_speed_mps: dv, ..Self::plain(if dv >= 0.0 { "accelerate" } else { "brake" }, duration_s) })
+        self.push(Segment {
+            d_speed_mps: dv,
+            ..Self::plain(if dv >= 0.0 { "accelerate" } else { "brake" }, duration_s)
+        })
     }
 
     /// Turn by `d_yaw_deg` (positive = left) at constant speed, with body roll.
@@ -176,13 +196,24 @@ impl ProfileBuilder {
         let d_yaw = d_yaw_deg.to_radians();
         let yaw_rate_peak = 8.0 / 3.0 * d_yaw / duration_s;
         let roll = self.roll_per_lat_accel * self.speed * yaw_rate_peak;
-        let label = if d_yaw_deg.abs() >= 170.0 { "u-turn" } else { "turn" };
-        self.push(Segment { d_yaw_rad: d_yaw, roll_peak_rad: roll, ..Self::plain(label, duration_s) })
+        let label = if d_yaw_deg.abs() >= 170.0 {
+            "u-turn"
+        } else {
+            "turn"
+        };
+        self.push(Segment {
+            d_yaw_rad: d_yaw,
+            roll_peak_rad: roll,
+            ..Self::plain(label, duration_s)
+        })
     }
 
     /// A hill: pitch rises to `pitch_deg` and returns to level.
     pub fn hill(self, duration_s: f64, pitch_deg: f64) -> Self {
-        self.push(Segment { pitch_peak_rad: pitch_deg.to_radians(), ..Self::plain("hill", duration_s) })
+        self.push(Segment {
+            pitch_peak_rad: pitch_deg.to_radians(),
+            ..Self::plain("hill", duration_s)
+        })
     }
 
     /// Speed at the end of what has been built, m/s.
@@ -209,7 +240,12 @@ impl ProfileBuilder {
             v += s.d_speed_mps;
             y += s.d_yaw_rad;
         }
-        Profile { segs: self.segs, starts, speed_before, yaw_before }
+        Profile {
+            segs: self.segs,
+            starts,
+            speed_before,
+            yaw_before,
+        }
     }
 }
 
@@ -219,7 +255,12 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences() {
-        let p = ProfileBuilder::new(0.3).stand(10.0).accelerate(10.0, 10.0).turn(12.0, 90.0).hill(20.0, 3.0).build();
+        let p = ProfileBuilder::new(0.3)
+            .stand(10.0)
+            .accelerate(10.0, 10.0)
+            .turn(12.0, 90.0)
+            .hill(20.0, 3.0)
+            .build();
         for &t in &[12.3, 25.1, 27.7, 36.0, 41.2] {
             let h = 1e-5;
             let (a, b, k) = (p.eval(t - h), p.eval(t + h), p.eval(t));

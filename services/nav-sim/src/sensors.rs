@@ -19,7 +19,12 @@ pub struct ImuErrors {
 impl ImuErrors {
     /// No errors at all.
     pub fn none() -> Self {
-        Self { gyro_bias_b: Vec3::zeros(), accel_bias_b: Vec3::zeros(), arw: 0.0, vrw: 0.0 }
+        Self {
+            gyro_bias_b: Vec3::zeros(),
+            accel_bias_b: Vec3::zeros(),
+            arw: 0.0,
+            vrw: 0.0,
+        }
     }
 
     /// The paper's navigation-grade IMU: gyro bias 0.03 deg/h and accelerometer
@@ -81,6 +86,10 @@ pub struct ReferenceModel {
 
 impl Default for ReferenceModel {
     fn default() -> Self {
-        Self { rate_hz: 10.0, sigma_h_m: 0.02, sigma_v_m: 0.04 }
+        Self {
+            rate_hz: 10.0,
+            sigma_h_m: 0.02,
+            sigma_v_m: 0.04,
+        }
     }
 }

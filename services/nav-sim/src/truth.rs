@@ -43,7 +43,10 @@ pub struct Node {
 /// Velocity of O_g in m axes (NHC), eq. (T.1).
 #[inline]
 pub fn v_g_m(k: &Kin) -> (Vec3, Vec3) {
-    (Vec3::new(0.0, k.speed_mps, 0.0), Vec3::new(0.0, k.accel_mps2, 0.0))
+    (
+        Vec3::new(0.0, k.speed_mps, 0.0),
+        Vec3::new(0.0, k.accel_mps2, 0.0),
+    )
 }
 
 /// Ground velocity of O_g in n axes at O_g.
@@ -90,7 +93,8 @@ pub fn node(profile: &Profile, mount: &Mounting, t: f64, pos_g: &Geodetic) -> No
     let dw_en_n = Vec3::new(
         -dv_g_n[1] / rmh + v_g_n[1] * h_dot / (rmh * rmh),
         dv_g_n[0] / rnh - v_g_n[0] * h_dot / (rnh * rnh),
-        (dv_g_n[0] * tl + v_g_n[0] * lat_dot / pos_g.lat_rad.cos().powi(2)) / rnh - v_g_n[0] * tl * h_dot / (rnh * rnh),
+        (dv_g_n[0] * tl + v_g_n[0] * lat_dot / pos_g.lat_rad.cos().powi(2)) / rnh
+            - v_g_n[0] * tl * h_dot / (rnh * rnh),
     );
     let w_en_m = c_nm.transpose() * w_en_n;
     let w_em_m = w_nm_m + w_en_m;
@@ -113,7 +117,14 @@ pub fn node(profile: &Profile, mount: &Mounting, t: f64, pos_g: &Geodetic) -> No
 
     // Truth of O_b in its own n frame (T.9).
     let c_nb = c_en_b.transpose() * c_em * mount.c_mb;
-    Node { w_ib_b, f_b, pos_b, v_b_n: c_en_b.transpose() * v_b_e, c_nb, w_em_m }
+    Node {
+        w_ib_b,
+        f_b,
+        pos_b,
+        v_b_n: c_en_b.transpose() * v_b_e,
+        c_nb,
+        w_em_m,
+    }
 }
 
 /// Velocity of the LDV centre O_m relative to e, in m axes, eq. (T.10):

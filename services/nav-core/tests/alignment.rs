@@ -1,0 +1,125 @@
+//! Static alignment through the push API on the navigation-grade noisy IMU:
+//! 15 min at 28.2 N. Limits (issue): roll/pitch within 2 x nabla/g, heading
+//! within 2 x eps/(w_ie cos L).
+use nav_core::rotation::{euler_from_c_nb, wrap_pi};
+use nav_core::{earth, Ins, InsConfig, Phase};
+use nav_sim::profile::ProfileBuilder;
+use nav_sim::{simulate, SimConfig};
+
+#[test]
+fn coarse_then_fine_alignment_meets_bias_limits() {
+    let eps = 0.03f64.to_radians() / 3600.0;
+    let nab = 5e-5 * earth::G0;
+    let lat = 28.2f64.to_radians();
+    let lim_level = 2.0 * nab / earth::G0;
+    let lim_head = 2.0 * eps / (earth::W_IE * lat.cos());
+    println!(
+        "limits: level {:.1} arcsec, heading {:.3} deg",
+        lim_level.to_degrees() * 3600.0,
+        lim_head.to_degrees()
+    );
+    for (seed, yaw0) in [(1u64, 30.0), (2, -120.0), (3, 175.0), (4, 80.0)] {
+        let rec = simulate(
+            &ProfileBuilder::new(f64::to_radians(yaw0))
+                .stand(900.0)
+                .build(),
+            &SimConfig::paper(seed),
+        );
+        let mut ins = Ins::new(InsConfig::new(rec.config.start)).unwrap();
+        let mut phases = Vec::new();
+        for inc in &rec.imu {
+            ins.push_imu(inc).unwrap();
+            let ph = ins.state().phase;
+            if phases.last() != Some(&ph) {
+                phases.push(ph);
+            }
+        }
+        assert_eq!(phases, vec![Phase::Coarse, Phase::Fine, Phase::Navigating]);
+        let st = ins.state();
+        let tr = euler_from_c_nb(&rec.truth.last().unwrap().c_nb);
+        let (dr, dp, dy) = (
+            st.euler.roll - tr.roll,
+            st.euler.pitch - tr.pitch,
+            wrap_pi(st.euler.yaw - tr.yaw),
+        );
+        println!(
+            "seed {seed} yaw0 {yaw0:>6}: roll {:+.2}\" pitch {:+.2}\" heading {:+.4} deg",
+            dr.to_degrees() * 3600.0,
+            dp.to_degrees() * 3600.0,
+            dy.to_degrees()
+        );
+        assert!(dr.abs() < lim_level, "roll error {dr} rad");
+        assert!(dp.abs() < lim_level, "pitch error {dp} rad");
+        assert!(dy.abs() < lim_head, "heading error {dy} rad");
+        // Every bias estimate lies inside 3 sigma of its reported covariance.
+        let p = ins.covariance().unwrap();
+        for i in 0..3 {
+            let eg = st.bias_g_b[i] - rec.config.imu.gyro_bias_b[i];
+            let ea = st.bias_a_b[i] - rec.config.imu.accel_bias_b[i];
+            let (sg, sa) = (p[(9 + i, 9 + i)].sqrt(), p[(12 + i, 12 + i)].sqrt());
+            assert!(
+                eg.abs() < 3.0 * sg,
+                "gyro bias {i}: error {eg} vs sigma {sg}"
+            );
+            assert!(
+                ea.abs() < 3.0 * sa,
+                "accel bias {i}: error {ea} vs sigma {sa}"
+            );
+        }
+        let s_head = p[(2, 2)].sqrt();
+        assert!(
+            dy.abs() < 3.0 * s_head,
+            "heading error {dy} outside 3 sigma {s_head}"
+        );
+    }
+}
+
+#[test]
+fn bad_samples_are_rejected_without_touching_state() {
+    let rec = simulate(
+        &ProfileBuilder::new(0.0).stand(70.0).build(),
+        &SimConfig::paper(9),
+    );
+    let mut ins = Ins::new(InsConfig::new(rec.config.start)).unwrap();
+    for inc in &rec.imu[..13000] {
+        ins.push_imu(inc).unwrap();
+    }
+    let before = ins.state();
+    let mut nan = rec.imu[13000];
+    nan.d_v_b[1] = f64::NAN;
+    assert!(matches!(
+        ins.push_imu(&nan),
+        Err(nav_core::NavError::NonFinite { .. })
+    ));
+    let mut back = rec.imu[13000];
+    back.t_s = before.nav.t_s - 1.0;
+    assert!(matches!(
+        ins.push_imu(&back),
+        Err(nav_core::NavError::NonMonotonic { .. })
+    ));
+    let mut long = rec.imu[13000];
+    long.dt_s = 5.0;
+    assert!(matches!(
+        ins.push_imu(&long),
+        Err(nav_core::NavError::BadInterval { .. })
+    ));
+    let after = ins.state();
+    assert_eq!(before.nav, after.nav);
+    assert_eq!(after.rejected, 3);
+    assert!(ins.covariance().unwrap().iter().all(|x| x.is_finite()));
+}
+
+#[test]
+fn bad_config_names_the_field() {
+    let mut cfg = InsConfig::new(nav_core::Geodetic::from_deg(28.2, 112.9, 0.0));
+    cfg.static_s = 10.0;
+    let e = Ins::new(cfg).err().unwrap().to_string();
+    assert!(e.contains("static_s"), "{e}");
+    let mut cfg = InsConfig::new(nav_core::Geodetic::from_deg(f64::NAN, 0.0, 0.0));
+    cfg.coarse_s = 1.0;
+    assert!(Ins::new(cfg)
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("init_pos"));
+}
