@@ -170,7 +170,7 @@ impl FineAlign {
         let (phi, qd) = error_model::discretise(&f, &self.qc, inc.dt_s);
         self.kf.predict(&phi, &qd);
         self.n += 1;
-        if self.n % u64::from(self.cfg.zupt_every.max(1)) == 0 {
+        if self.n.is_multiple_of(u64::from(self.cfg.zupt_every.max(1))) {
             self.zupt();
         }
     }

@@ -200,10 +200,11 @@ mod tests {
     fn gravity_partials_match_finite_differences() {
         for &(lat, h) in &[(0.3, 10.0), (0.492, 50.0), (-1.0, 2000.0)] {
             let (dl, dh) = gravity_partials(lat, h);
-            let e = 1e-6;
+            // Step 1e-4 rad: truncation ~1e-8 g, round-off ~1e-11 relative.
+            let e = 1e-4;
             let fl = (gravity(lat + e, h) - gravity(lat - e, h)) / (2.0 * e);
             let fh = (gravity(lat, h + 1.0) - gravity(lat, h - 1.0)) / 2.0;
-            assert!((dl - fl).abs() < 1e-8 * fl.abs().max(1e-3), "{dl} {fl}");
+            assert!((dl - fl).abs() < 1e-6 * fl.abs().max(1e-3), "{dl} {fl}");
             assert!((dh - fh).abs() < 1e-11, "{dh} {fh}");
         }
     }

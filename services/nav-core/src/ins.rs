@@ -48,20 +48,25 @@ impl InsConfig {
         if !self.init_pos.is_finite() || self.init_pos.lat_rad.abs() > 1.5 {
             return bad("init_pos", "latitude must be finite and within +/-86 deg");
         }
-        if !(self.coarse_s > 0.0) {
+        if !positive(self.coarse_s) {
             return bad("coarse_s", "must be > 0");
         }
-        if !(self.static_s >= self.coarse_s) {
+        if self.static_s.is_nan() || self.static_s < self.coarse_s {
             return bad("static_s", "must be >= coarse_s");
         }
-        if !(self.max_dt_s > 0.0 && self.max_dt_s <= 1.0) {
+        if !positive(self.max_dt_s) || self.max_dt_s > 1.0 {
             return bad("max_dt_s", "must be in (0, 1] s");
         }
-        if !(self.fine.zupt_sigma_mps > 0.0) {
+        if !positive(self.fine.zupt_sigma_mps) {
             return bad("fine.zupt_sigma_mps", "must be > 0");
         }
         Ok(())
     }
+}
+
+/// True for a finite number above zero.
+fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
 }
 
 /// Navigation phase.
@@ -94,9 +99,12 @@ pub struct InsState {
     pub rejected: u64,
 }
 
+// One Stage lives inside each Ins; keeping the variants unboxed means no
+// allocation at phase changes.
+#[allow(clippy::large_enum_variant)]
 enum Stage {
     Coarse(CoarseAccumulator),
-    Fine(Box<FineAlign>),
+    Fine(FineAlign),
     Nav {
         sd: Strapdown,
         kf: Kf<{ crate::idx::N_SINS }>,
@@ -141,7 +149,7 @@ impl Ins {
                 t_s: s.t_s,
             });
         }
-        if !(s.dt_s > 0.0 && s.dt_s <= self.cfg.max_dt_s) {
+        if !positive(s.dt_s) || s.dt_s > self.cfg.max_dt_s {
             return Err(NavError::BadInterval {
                 t_s: s.t_s,
                 dt_s: s.dt_s,
@@ -175,7 +183,7 @@ impl Ins {
                 if elapsed >= self.cfg.coarse_s - 1e-9 {
                     let c_nb = acc.solve(&self.cfg.init_pos)?;
                     let fine = FineAlign::new(&c_nb, self.cfg.init_pos, s.t_s, self.cfg.fine);
-                    self.stage = Stage::Fine(Box::new(fine));
+                    self.stage = Stage::Fine(fine);
                 }
             }
             Stage::Fine(fine) => {

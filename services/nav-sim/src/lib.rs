@@ -151,7 +151,7 @@ impl Recording {
 /// Simulate a drive. Deterministic for a given profile and configuration.
 pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
     assert!(
-        cfg.substeps >= 2 && cfg.substeps % 2 == 0,
+        cfg.substeps >= 2 && cfg.substeps.is_multiple_of(2),
         "substeps must be even and >= 2"
     );
     let mount = cfg.mounting();
