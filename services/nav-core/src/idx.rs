@@ -20,3 +20,27 @@ pub const N_SINS: usize = 15;
 pub const fn at(r: Range<usize>) -> usize {
     r.start
 }
+
+// --- LDV calibration states (random constants), docs/ldv-filter.md ---
+/// LDV pitch misalignment phi_x (rad).
+pub const MIS_X: usize = 15;
+/// LDV heading misalignment phi_z (rad).
+pub const MIS_Z: usize = 16;
+/// LDV scale-factor error dk.
+pub const DK: usize = 17;
+/// Lever arm O_g -> O_b in m axes (m). In the traditional model these three
+/// slots hold its 3-D lever arm O_b -> O_m instead.
+pub const L_BG: Range<usize> = 18..21;
+/// Lever arm O_g -> O_m, right component (m).
+pub const L_MG_X: usize = 21;
+/// Lever arm O_g -> O_m, up component (m).
+pub const L_MG_Z: usize = 22;
+/// Optional tyre-slip state: slip angle per lateral acceleration (rad per m/s^2).
+pub const SLIP: usize = 23;
+/// Total number of states of the calibration filter (23 + the optional slip state;
+/// with slip off its variance is zero and the filter is the paper's 23-state one).
+pub const N: usize = 24;
+/// The 8 calibration states of the paper, in its order.
+pub const CAL: Range<usize> = 15..23;
+/// Number of paper calibration states.
+pub const N_CAL: usize = 8;

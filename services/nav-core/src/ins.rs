@@ -64,6 +64,23 @@ impl InsConfig {
     }
 }
 
+/// The rule every IMU sample passes before it may touch any state: finite,
+/// `0 < dt <= max_dt`, time strictly after the previous accepted sample.
+pub fn check_imu(s: &ImuIncrement, last_t_s: Option<f64>, max_dt_s: f64) -> Result<(), NavError> {
+    if !s.is_finite() {
+        return Err(NavError::NonFinite { what: "IMU sample", t_s: s.t_s });
+    }
+    if !positive(s.dt_s) || s.dt_s > max_dt_s {
+        return Err(NavError::BadInterval { t_s: s.t_s, dt_s: s.dt_s, max_s: max_dt_s });
+    }
+    if let Some(prev) = last_t_s {
+        if s.t_s <= prev {
+            return Err(NavError::NonMonotonic { t_s: s.t_s, prev_s: prev });
+        }
+    }
+    Ok(())
+}
+
 /// True for a finite number above zero.
 fn positive(x: f64) -> bool {
     x.is_finite() && x > 0.0
@@ -143,28 +160,15 @@ impl Ins {
 
     /// Check a sample before it may touch any state.
     fn check(&self, s: &ImuIncrement) -> Result<(), NavError> {
-        if !s.is_finite() {
-            return Err(NavError::NonFinite {
-                what: "IMU sample",
-                t_s: s.t_s,
-            });
+        check_imu(s, self.last_t_s, self.cfg.max_dt_s)
+    }
+
+    /// The aligned strapdown and covariance, once navigating.
+    pub fn aligned(&self) -> Option<(Strapdown, Mat15)> {
+        match &self.stage {
+            Stage::Nav { sd, kf } => Some((sd.clone(), kf.p)),
+            _ => None,
         }
-        if !positive(s.dt_s) || s.dt_s > self.cfg.max_dt_s {
-            return Err(NavError::BadInterval {
-                t_s: s.t_s,
-                dt_s: s.dt_s,
-                max_s: self.cfg.max_dt_s,
-            });
-        }
-        if let Some(prev) = self.last_t_s {
-            if s.t_s <= prev {
-                return Err(NavError::NonMonotonic {
-                    t_s: s.t_s,
-                    prev_s: prev,
-                });
-            }
-        }
-        Ok(())
     }
 
     /// Push one IMU epoch. A rejected sample leaves the state untouched.

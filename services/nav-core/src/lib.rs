@@ -35,12 +35,16 @@
 #![forbid(unsafe_code)]
 
 pub mod align;
+pub mod calib;
 pub mod earth;
 pub mod error;
 pub mod error_model;
 pub mod idx;
 pub mod ins;
 pub mod kf;
+pub mod ldv_filter;
+pub mod ldv_meas;
+pub mod navigator;
 pub mod mech;
 pub mod rotation;
 pub mod stationary;

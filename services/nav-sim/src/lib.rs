@@ -8,6 +8,7 @@
 
 pub mod drives;
 pub mod profile;
+pub mod replay;
 pub mod sensors;
 pub mod truth;
 
@@ -18,8 +19,9 @@ use profile::Profile;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
-pub use sensors::{ImuErrors, LdvModel, ReferenceModel};
+pub use sensors::{ImuErrors, LdvFaults, LdvModel, ReferenceModel};
 use truth::Mounting;
+pub use truth::VehicleDynamics;
 
 /// Everything that defines a simulated drive besides the profile.
 #[derive(Debug, Clone, Copy)]
@@ -38,6 +40,10 @@ pub struct SimConfig {
     pub imu: ImuErrors,
     /// LDV model (also sets the b-to-m misalignment).
     pub ldv: LdvModel,
+    /// LDV faults (dropouts, outliers).
+    pub ldv_faults: LdvFaults,
+    /// Departures of the car from the NHC (slip, suspension).
+    pub dynamics: VehicleDynamics,
     /// Reference model.
     pub reference: ReferenceModel,
     /// Seed of all random streams.
@@ -55,6 +61,8 @@ impl SimConfig {
             l_mg_m: Vec3::new(0.99, 1.60, 0.18),
             imu: ImuErrors::navigation_grade(),
             ldv: LdvModel::paper(),
+            ldv_faults: LdvFaults::default(),
+            dynamics: VehicleDynamics::default(),
             reference: ReferenceModel::default(),
             seed,
         }
@@ -169,10 +177,11 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
         v_b_n: nd.v_b_n,
         c_nb: nd.c_nb,
         pos_g: *pos_g,
-        speed_mps: profile.eval(t).speed_mps,
+        speed_mps: truth::body(profile, &cfg.dynamics, t).speed_mps,
         w_em_m: nd.w_em_m,
     };
-    let mut node = truth::node(profile, &mount, 0.0, &pos_g);
+    let dynm = cfg.dynamics;
+    let mut node = truth::node(profile, &dynm, &mount, 0.0, &pos_g);
     let mut truth_v = Vec::with_capacity(n + 1);
     let mut imu = Vec::with_capacity(n);
     truth_v.push(epoch(0.0, &pos_g, &node));
@@ -184,8 +193,8 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
         let mut dv = node.f_b * (h / 3.0);
         for j in 1..=k_sub {
             let tj = t0 + (j - 1) as f64 * h;
-            pos_g = truth::rk4_step(profile, tj, h, &pos_g);
-            node = truth::node(profile, &mount, t0 + j as f64 * h, &pos_g);
+            pos_g = truth::rk4_step(profile, &dynm, tj, h, &pos_g);
+            node = truth::node(profile, &dynm, &mount, t0 + j as f64 * h, &pos_g);
             let w = if j == k_sub {
                 1.0
             } else if j % 2 == 1 {
@@ -219,15 +228,22 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
         if t > t_end {
             break;
         }
-        if t > 0.0 {
+        let f = &cfg.ldv_faults;
+        let in_dropout = f.dropout_every_s > 0.0
+            && t > f.first_dropout_s
+            && (t - f.first_dropout_s) % f.dropout_every_s < f.dropout_len_s;
+        if t > 0.0 && !in_dropout {
             let tr = &truth_v[((t / dt).round() as usize).min(n)];
-            let v_om = truth::v_om_m(profile, &mount, t, &tr.pos_g);
+            let v_om = truth::v_om_m(profile, &dynm, &mount, t, &tr.pos_g);
             let true_speed = (1.0 + cfg.ldv.dk) * v_om[1];
             let noise: f64 = StandardNormal.sample(&mut rng_l);
-            ldv.push(LdvReading {
-                t_s: t,
-                speed_mps: true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs(),
-            });
+            let mut reading = true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs();
+            let u: f64 = rand::Rng::gen(&mut rng_l);
+            if u < f.outlier_prob && v_om[1].abs() > 0.5 {
+                let sign = if rand::Rng::gen::<bool>(&mut rng_l) { 1.0 } else { -1.0 };
+                reading += sign * f.outlier_mps;
+            }
+            ldv.push(LdvReading { t_s: t, speed_mps: reading });
         }
         j += 1;
     }

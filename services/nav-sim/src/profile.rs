@@ -40,6 +40,8 @@ pub struct Kin {
     pub speed_mps: f64,
     /// d/dt of the speed, m/s^2.
     pub accel_mps2: f64,
+    /// d2/dt2 of the speed, m/s^3.
+    pub jerk_mps3: f64,
 }
 
 #[inline]
@@ -108,6 +110,7 @@ impl Profile {
             },
             speed_mps: self.speed_before[i] + seg.d_speed_mps * sv,
             accel_mps2: seg.d_speed_mps * sd,
+            jerk_mps3: seg.d_speed_mps * sdd,
         }
     }
 
@@ -270,6 +273,7 @@ mod tests {
             assert!((fd(a.euler.roll, b.euler.roll) - k.euler_rate.roll).abs() < 1e-8);
             assert!((fd(a.euler_rate.pitch, b.euler_rate.pitch) - k.euler_acc.pitch).abs() < 1e-7);
             assert!((fd(a.speed_mps, b.speed_mps) - k.accel_mps2).abs() < 1e-7);
+            assert!((fd(a.accel_mps2, b.accel_mps2) - k.jerk_mps3).abs() < 1e-6);
         }
         // Changes are complete at the segment end.
         let end = p.eval(p.duration_s());

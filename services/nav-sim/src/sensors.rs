@@ -93,3 +93,18 @@ impl Default for ReferenceModel {
         }
     }
 }
+
+/// LDV faults: periodic dropouts (the beam loses the road) and outliers.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LdvFaults {
+    /// Time of the first dropout, s.
+    pub first_dropout_s: f64,
+    /// Period of dropouts, s (0 = none).
+    pub dropout_every_s: f64,
+    /// Length of each dropout, s.
+    pub dropout_len_s: f64,
+    /// Probability of an outlier per reading while moving.
+    pub outlier_prob: f64,
+    /// Outlier size, m/s (added with a random sign).
+    pub outlier_mps: f64,
+}

@@ -2,12 +2,12 @@
 //! `docs/simulator.md` (T.1)-(T.9).
 //!
 //! The carrier centre O_g moves with `v_g_m = [0, v, 0]` (the NHC holds
-//! exactly there) and attitude `c_nm` from the profile (n = ENU at O_g). Its
+//! exactly there unless [`VehicleDynamics`] says otherwise) and attitude `c_nm` from the profile (n = ENU at O_g). Its
 //! geodetic position is integrated with RK4 on a sub-grid. The IMU at
 //! `O_b = O_g + l_bg` and the LDV at `O_m = O_g + l_mg` follow as rigid-body
 //! points; everything is carried through ECEF so no small-angle or
 //! flat-Earth shortcut enters the truth.
-use crate::profile::{Kin, Profile};
+use crate::profile::Profile;
 use nav_core::earth;
 use nav_core::rotation::c_nb_from_euler;
 use nav_core::{Geodetic, Mat3, Vec3};
@@ -40,40 +40,77 @@ pub struct Node {
     pub w_em_m: Vec3,
 }
 
-/// Velocity of O_g in m axes (NHC), eq. (T.1).
-#[inline]
-pub fn v_g_m(k: &Kin) -> (Vec3, Vec3) {
-    (
-        Vec3::new(0.0, k.speed_mps, 0.0),
-        Vec3::new(0.0, k.accel_mps2, 0.0),
-    )
+/// Departures of a real car from the NHC at O_g (all zero = perfect NHC).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VehicleDynamics {
+    /// Rear-axle slip angle per lateral acceleration, rad per m/s^2: lateral
+    /// velocity at O_g = k v^2 w_z (outward in a turn).
+    pub slip_rad_per_mps2: f64,
+    /// Body pitch against the road per forward acceleration, rad per m/s^2
+    /// (nose up when accelerating).
+    pub pitch_rad_per_mps2: f64,
+    /// Heave (vertical bounce of the body) amplitude while moving, m.
+    pub heave_amp_m: f64,
+    /// Heave frequency, Hz.
+    pub heave_freq_hz: f64,
 }
 
-/// Ground velocity of O_g in n axes at O_g.
-pub fn v_g_n(k: &Kin) -> Vec3 {
-    c_nb_from_euler(&k.euler) * v_g_m(k).0
+/// Body kinematics as pure functions of time: the road frame r follows the
+/// profile and obeys the NHC exactly; the body m is pitched against it by
+/// `theta_s = c_p a_fwd` and O_g slips sideways and heaves, eq. (T.1).
+#[derive(Debug, Clone, Copy)]
+pub struct Body {
+    /// m to n.
+    pub c_nm: Mat3,
+    /// Rate of m relative to n, m axes.
+    pub w_nm_m: Vec3,
+    /// Velocity of O_g relative to e, m axes.
+    pub v_m: Vec3,
+    /// Forward speed along the road, m/s.
+    pub speed_mps: f64,
+}
+
+/// Eq. (T.1).
+pub fn body(profile: &Profile, dyn_: &VehicleDynamics, t: f64) -> Body {
+    let k = profile.eval(t);
+    let c_nr = c_nb_from_euler(&k.euler);
+    let w_nr_r = Profile::w_nm_m(&k);
+    let th = dyn_.pitch_rad_per_mps2 * k.accel_mps2;
+    let th_dot = dyn_.pitch_rad_per_mps2 * k.jerk_mps3;
+    let rx = nav_core::rotation::rot_x(th);
+    let c_nm = c_nr * rx;
+    let w_nm_m = rx.transpose() * w_nr_r + Vec3::new(th_dot, 0.0, 0.0);
+    let v = k.speed_mps;
+    let slip = dyn_.slip_rad_per_mps2 * v * v * w_nr_r[2];
+    let heave = if dyn_.heave_amp_m > 0.0 {
+        let w = std::f64::consts::TAU * dyn_.heave_freq_hz;
+        // Fades in with speed so the car is still at rest.
+        dyn_.heave_amp_m * w * (w * t).cos() * (v / (v + 1.0))
+    } else {
+        0.0
+    };
+    let v_m = rx.transpose() * Vec3::new(slip, v, 0.0) + Vec3::new(0.0, 0.0, heave);
+    Body { c_nm, w_nm_m, v_m, speed_mps: v }
+}
+
+/// 5-point central difference of a vector function of time (error ~1e-12 relative).
+fn d_dt(f: impl Fn(f64) -> Vec3, t: f64) -> Vec3 {
+    let h = 2e-4;
+    (f(t - 2.0 * h) - 8.0 * f(t - h) + 8.0 * f(t + h) - f(t + 2.0 * h)) / (12.0 * h)
 }
 
 /// Time derivative of `[lat, lon, h]` of O_g, for the RK4 integration, eq. (T.2).
-pub fn pos_g_rate(profile: &Profile, t: f64, pos_g: &Geodetic) -> Vec3 {
-    earth::pos_rate(pos_g, &v_g_n(&profile.eval(t)))
-}
-
-/// `w_nm_m` and its time derivative (5-point central difference of the
-/// analytic rate, error below 1e-12 rad/s^2), eq. (T.4).
-fn w_nm_and_dot(profile: &Profile, t: f64) -> (Vec3, Vec3) {
-    let h = 2e-4;
-    let w = |x: f64| Profile::w_nm_m(&profile.eval(x));
-    let dot = (w(t - 2.0 * h) - 8.0 * w(t - h) + 8.0 * w(t + h) - w(t + 2.0 * h)) / (12.0 * h);
-    (w(t), dot)
+pub fn pos_g_rate(profile: &Profile, dyn_: &VehicleDynamics, t: f64, pos_g: &Geodetic) -> Vec3 {
+    let b = body(profile, dyn_, t);
+    earth::pos_rate(pos_g, &(b.c_nm * b.v_m))
 }
 
 /// The full kinematics at time `t` with O_g at `pos_g`, eq. (T.3)-(T.9).
-pub fn node(profile: &Profile, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Node {
-    let k = profile.eval(t);
-    let c_nm = c_nb_from_euler(&k.euler);
-    let (v_m, dv_m) = v_g_m(&k);
-    let (w_nm_m, dw_nm_m) = w_nm_and_dot(profile, t);
+pub fn node(profile: &Profile, dyn_: &VehicleDynamics, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Node {
+    let b = body(profile, dyn_, t);
+    let (c_nm, v_m, w_nm_m) = (b.c_nm, b.v_m, b.w_nm_m);
+    let dv_m = d_dt(|x| body(profile, dyn_, x).v_m, t);
+    let dw_nm_m = d_dt(|x| body(profile, dyn_, x).w_nm_m, t);
     let c_en_g = earth::c_en(pos_g);
     let c_em = c_en_g * c_nm;
 
@@ -129,19 +166,17 @@ pub fn node(profile: &Profile, mount: &Mounting, t: f64, pos_g: &Geodetic) -> No
 
 /// Velocity of the LDV centre O_m relative to e, in m axes, eq. (T.10):
 /// `v_Om_m = v_g_m + w_em_m x l_mg_m`.
-pub fn v_om_m(profile: &Profile, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Vec3 {
-    let k = profile.eval(t);
-    let c_nm = c_nb_from_euler(&k.euler);
-    let (v_m, _) = v_g_m(&k);
-    let w_en_m = c_nm.transpose() * earth::w_en_n(pos_g, &(c_nm * v_m));
-    let w_em_m = Profile::w_nm_m(&k) + w_en_m;
-    v_m + w_em_m.cross(&mount.l_mg_m)
+pub fn v_om_m(profile: &Profile, dyn_: &VehicleDynamics, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Vec3 {
+    let b = body(profile, dyn_, t);
+    let w_en_m = b.c_nm.transpose() * earth::w_en_n(pos_g, &(b.c_nm * b.v_m));
+    let w_em_m = b.w_nm_m + w_en_m;
+    b.v_m + w_em_m.cross(&mount.l_mg_m)
 }
 
 /// One RK4 step of O_g's geodetic position, eq. (T.2).
-pub fn rk4_step(profile: &Profile, t: f64, h: f64, p: &Geodetic) -> Geodetic {
+pub fn rk4_step(profile: &Profile, dyn_: &VehicleDynamics, t: f64, h: f64, p: &Geodetic) -> Geodetic {
     let x = p.as_vec();
-    let f = |tt: f64, xx: &Vec3| pos_g_rate(profile, tt, &Geodetic::from_vec(xx));
+    let f = |tt: f64, xx: &Vec3| pos_g_rate(profile, dyn_, tt, &Geodetic::from_vec(xx));
     let k1 = f(t, &x);
     let k2 = f(t + 0.5 * h, &(x + 0.5 * h * k1));
     let k3 = f(t + 0.5 * h, &(x + 0.5 * h * k2));

@@ -1,0 +1,84 @@
+//! The LDV calibration parameters and their options (values, not filter code).
+use crate::types::Vec3;
+
+/// Which velocity model relates the LDV reading to the SINS.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LdvModelKind {
+    /// The paper's carrier-centre model: NHC at O_g, lever arms O_g->O_b (3-D)
+    /// and O_g->O_m (right, up), eq. (L.1)-(L.4).
+    CarrierCentre,
+    /// The traditional model (paper ref. [13]): the 1-D reading taken as the
+    /// full velocity of O_m, one 3-D lever arm O_b->O_m, eq. (L.9).
+    Traditional,
+}
+
+impl std::str::FromStr for LdvModelKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "carrier-centre" | "carrier-center" => Ok(Self::CarrierCentre),
+            "traditional" => Ok(Self::Traditional),
+            o => Err(format!("unknown model '{o}' (expected carrier-centre or traditional)")),
+        }
+    }
+}
+
+impl LdvModelKind {
+    /// Name used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::CarrierCentre => "carrier-centre",
+            Self::Traditional => "traditional",
+        }
+    }
+}
+
+/// Estimated (or true) LDV calibration.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LdvCalibration {
+    /// Scale-factor error: reading = (1 + dk) * true forward speed of O_m.
+    pub dk: f64,
+    /// Pitch misalignment of m relative to b, rad.
+    pub phi_x: f64,
+    /// Heading misalignment of m relative to b, rad.
+    pub phi_z: f64,
+    /// O_g -> O_b in m axes, m (traditional model: O_b -> O_m).
+    pub l_bg_m: Vec3,
+    /// O_g -> O_m right component, m.
+    pub l_mg_x: f64,
+    /// O_g -> O_m up component, m.
+    pub l_mg_z: f64,
+    /// Slip angle per lateral acceleration, rad per m/s^2.
+    pub slip: f64,
+}
+
+impl LdvCalibration {
+    /// The 8 paper parameters in state order `[phi_x, phi_z, dk, l_bg(3), l_mg_x, l_mg_z]`.
+    pub fn as_array(&self) -> [f64; 8] {
+        [self.phi_x, self.phi_z, self.dk, self.l_bg_m[0], self.l_bg_m[1], self.l_bg_m[2], self.l_mg_x, self.l_mg_z]
+    }
+
+    /// All finite.
+    pub fn is_finite(&self) -> bool {
+        self.as_array().iter().all(|x| x.is_finite()) && self.slip.is_finite()
+    }
+}
+
+/// 1-sigma of the prior of each calibration parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CalibrationSigma {
+    /// Misalignment (both axes), rad.
+    pub phi: f64,
+    /// Scale factor.
+    pub dk: f64,
+    /// Every lever-arm component, m.
+    pub lever: f64,
+    /// Slip coefficient, rad per m/s^2 (used only when the slip state is on).
+    pub slip: f64,
+}
+
+impl Default for CalibrationSigma {
+    fn default() -> Self {
+        Self { phi: 1.0f64.to_radians(), dk: 5e-3, lever: 1.0, slip: 0.5f64.to_radians() }
+    }
+}

@@ -1,0 +1,227 @@
+//! The calibration filter: 15 SINS error states plus the LDV calibration
+//! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
+use crate::calib::{CalibrationSigma, LdvCalibration, LdvModelKind};
+use crate::error_model::{ImuNoise, Mat15};
+use crate::idx::{self, at};
+use crate::kf::Kf;
+use crate::ldv_meas::{HMat, MeasOptions};
+use crate::types::{Mat3, Vec3};
+use nalgebra::{SMatrix, SVector};
+
+/// Full state vector.
+pub type XVec = SVector<f64, { idx::N }>;
+/// Full covariance.
+pub type PMat = SMatrix<f64, { idx::N }, { idx::N }>;
+/// Covariance of the 8 calibration states.
+pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
+
+/// Configuration of the LDV/NHC aiding and calibration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LdvFilterConfig {
+    /// Measurement model options.
+    pub meas: MeasOptions,
+    /// LDV row noise as a fraction of speed (1 sigma).
+    pub ldv_sigma_frac: f64,
+    /// LDV row noise floor, m/s.
+    pub ldv_sigma_floor_mps: f64,
+    /// Lateral NHC row noise, m/s.
+    pub nhc_sigma_lat_mps: f64,
+    /// Vertical NHC row noise, m/s.
+    pub nhc_sigma_up_mps: f64,
+    /// NIS gate (chi-square, 3 dof); 16.27 = 99.9 %.
+    pub gate_nis: f64,
+    /// No LDV/NHC update below this speed, m/s.
+    pub min_speed_mps: f64,
+    /// Zero-velocity update noise when stationary, m/s.
+    pub zupt_sigma_mps: f64,
+    /// Prior calibration (also the value used where a state is off).
+    pub prior: LdvCalibration,
+    /// Prior 1-sigma.
+    pub prior_sigma: CalibrationSigma,
+    /// IMU noise for the process model.
+    pub noise: ImuNoise,
+    /// A parameter is reported converged when its sigma is below this
+    /// (state order of [`idx::CAL`]).
+    pub converged_sigma: [f64; 8],
+}
+
+impl Default for LdvFilterConfig {
+    fn default() -> Self {
+        let phi = (0.005f64 / 3.0).to_radians();
+        let lev = 0.005 / 3.0;
+        Self {
+            meas: MeasOptions { model: LdvModelKind::CarrierCentre, exact_rotation: true, slip_state: false },
+            ldv_sigma_frac: 1e-3,
+            ldv_sigma_floor_mps: 2e-3,
+            nhc_sigma_lat_mps: 0.02,
+            nhc_sigma_up_mps: 0.02,
+            gate_nis: 16.27,
+            min_speed_mps: 0.5,
+            zupt_sigma_mps: 2e-3,
+            prior: LdvCalibration::default(),
+            prior_sigma: CalibrationSigma::default(),
+            noise: ImuNoise::navigation_grade(),
+            converged_sigma: [phi, phi, 1e-5, lev, lev, lev, lev, lev],
+        }
+    }
+}
+
+/// What happened to one LDV sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LdvOutcome {
+    /// Used in an LDV/NHC update.
+    Updated {
+        /// Its NIS.
+        nis: f64,
+    },
+    /// Rejected by the NIS gate.
+    Gated {
+        /// Its NIS.
+        nis: f64,
+    },
+    /// Below the minimum speed and not stationary: not used.
+    Slow,
+    /// Used in a zero-velocity update.
+    Zupt,
+    /// Queued until the IMU epoch covering it arrives.
+    Queued,
+    /// Received during alignment: not used.
+    Aligning,
+}
+
+/// Counters, reported by the services.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LdvCounters {
+    /// LDV/NHC updates applied.
+    pub updates: u64,
+    /// Rejected by the gate.
+    pub rejected: u64,
+    /// Too slow to use.
+    pub slow: u64,
+    /// Zero-velocity updates.
+    pub zupts: u64,
+    /// Older than the previous IMU epoch (late): dropped.
+    pub late: u64,
+    /// Invalid (non-finite or implausible).
+    pub invalid: u64,
+}
+
+/// The filter: covariance and the calibration estimate.
+#[derive(Debug, Clone)]
+pub struct LdvFilter {
+    kf: Kf<{ idx::N }>,
+    /// Current calibration estimate.
+    pub cal: LdvCalibration,
+    /// Configuration.
+    pub cfg: LdvFilterConfig,
+    /// Counters.
+    pub counters: LdvCounters,
+}
+
+impl LdvFilter {
+    /// Start from the alignment's SINS covariance and the configured prior.
+    pub fn new(p15: &Mat15, cfg: LdvFilterConfig) -> Self {
+        let mut p = PMat::zeros();
+        p.fixed_view_mut::<15, 15>(0, 0).copy_from(p15);
+        let s = &cfg.prior_sigma;
+        let mut set = |i: usize, sig: f64| p[(i, i)] = sig * sig;
+        set(idx::MIS_X, s.phi);
+        set(idx::MIS_Z, s.phi);
+        set(idx::DK, s.dk);
+        for i in idx::L_BG {
+            set(i, s.lever);
+        }
+        if cfg.meas.model == LdvModelKind::CarrierCentre {
+            set(idx::L_MG_X, s.lever);
+            set(idx::L_MG_Z, s.lever);
+            if cfg.meas.slip_state {
+                set(idx::SLIP, s.slip);
+            }
+        }
+        Self { kf: Kf::new(p), cal: cfg.prior, cfg, counters: LdvCounters::default() }
+    }
+
+    /// Covariance propagation exploiting the block structure, eq. (L.11):
+    /// the calibration states have no dynamics and no noise, so with
+    /// `P = [A B; B^T C]`: `A <- Phi A Phi^T + Qd`, `B <- Phi B`, `C <- C`.
+    pub fn propagate(&mut self, phi: &Mat15, qd: &Mat15) {
+        let p = &mut self.kf.p;
+        let a = p.fixed_view::<15, 15>(0, 0).into_owned();
+        let b = p.fixed_view::<15, 9>(0, 15).into_owned();
+        let a1 = phi * a * phi.transpose() + qd;
+        let a1 = 0.5 * (a1 + a1.transpose());
+        let b1 = phi * b;
+        p.fixed_view_mut::<15, 15>(0, 0).copy_from(&a1);
+        p.fixed_view_mut::<15, 9>(0, 15).copy_from(&b1);
+        p.fixed_view_mut::<9, 15>(15, 0).copy_from(&b1.transpose());
+    }
+
+    /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to feed back.
+    pub fn update(&mut self, z: &Vec3, h: &HMat, r: &Mat3) -> (Option<XVec>, LdvOutcome) {
+        let Some(nis) = self.kf.nis(z, h, r) else {
+            return (None, LdvOutcome::Gated { nis: f64::INFINITY });
+        };
+        if !(nis <= self.cfg.gate_nis) {
+            self.counters.rejected += 1;
+            return (None, LdvOutcome::Gated { nis });
+        }
+        match self.kf.update(z, h, r) {
+            Some(out) => {
+                self.counters.updates += 1;
+                self.apply_cal(&out.dx);
+                (Some(out.dx), LdvOutcome::Updated { nis: out.nis })
+            }
+            None => (None, LdvOutcome::Gated { nis }),
+        }
+    }
+
+    /// Zero-velocity update: `z = v_n`, `H = [0 I 0 ...]`, noise `sigma_mps`.
+    pub fn zupt(&mut self, v_n: &Vec3, sigma_mps: f64) -> Option<XVec> {
+        let mut h = HMat::zeros();
+        h.fixed_view_mut::<3, 3>(0, at(idx::VEL)).copy_from(&Mat3::identity());
+        let r = Mat3::identity() * sigma_mps.powi(2);
+        let out = self.kf.update(v_n, &h, &r)?;
+        self.counters.zupts += 1;
+        self.apply_cal(&out.dx);
+        Some(out.dx)
+    }
+
+    /// Closed-loop feedback of the calibration part, eq. (L.14): `theta <- theta + dtheta`.
+    fn apply_cal(&mut self, dx: &XVec) {
+        let c = &mut self.cal;
+        c.phi_x += dx[idx::MIS_X];
+        c.phi_z += dx[idx::MIS_Z];
+        c.dk += dx[idx::DK];
+        c.l_bg_m += dx.fixed_rows::<3>(at(idx::L_BG));
+        c.l_mg_x += dx[idx::L_MG_X];
+        c.l_mg_z += dx[idx::L_MG_Z];
+        c.slip += dx[idx::SLIP];
+    }
+
+    /// Full covariance.
+    pub fn covariance(&self) -> &PMat {
+        &self.kf.p
+    }
+
+    /// Covariance of the 8 calibration states.
+    pub fn cov8(&self) -> Cov8 {
+        self.kf.p.fixed_view::<8, 8>(at(idx::CAL), at(idx::CAL)).into_owned()
+    }
+
+    /// 1-sigma of the 8 calibration states.
+    pub fn sigma8(&self) -> [f64; 8] {
+        let c = self.cov8();
+        std::array::from_fn(|i| c[(i, i)].max(0.0).sqrt())
+    }
+
+    /// 1-sigma of the slip state.
+    pub fn sigma_slip(&self) -> f64 {
+        self.kf.p[(idx::SLIP, idx::SLIP)].max(0.0).sqrt()
+    }
+
+    /// Converged flags (sigma below the configured threshold).
+    pub fn converged8(&self) -> [bool; 8] {
+        let s = self.sigma8();
+        std::array::from_fn(|i| s[i] < self.cfg.converged_sigma[i])
+    }
+}

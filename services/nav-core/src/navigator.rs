@@ -1,0 +1,348 @@
+//! The navigator: static alignment, then SINS with LDV/NHC aiding and online
+//! calibration of the LDV's scale factor, misalignment and lever arms.
+//! Push API: [`Navigator::push_imu`], [`Navigator::push_ldv`], [`Navigator::state`].
+//!
+//! Time rules: IMU epochs strictly in time order. An LDV sample at `t_l` is
+//! used at the first IMU epoch `t_k >= t_l` with the SINS velocity, attitude
+//! and rate interpolated to `t_l` (L.15); one that arrives before that epoch
+//! waits in a fixed queue; one older than the previous epoch is late and dropped.
+use crate::align::{self, feedback};
+use crate::calib::LdvCalibration;
+use crate::earth;
+use crate::error::NavError;
+use crate::error_model::{self, Mat15};
+use crate::idx;
+use crate::ins::{check_imu, Ins, InsConfig, Phase};
+use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvFilterConfig, LdvOutcome, XVec};
+use crate::ldv_meas::{measure, r_n, MeasInput};
+use crate::mech::Strapdown;
+use crate::rotation::{euler_from_c_nb, Euler};
+use crate::stationary::{StationaryConfig, StationaryDetector};
+use crate::types::{ImuIncrement, NavState, Vec3};
+
+/// One LDV reading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LdvSample {
+    /// Sample time, s (same clock as the IMU).
+    pub t_s: f64,
+    /// Forward speed reading, m/s.
+    pub speed_mps: f64,
+}
+
+/// Configuration.
+#[derive(Debug, Clone, Copy)]
+pub struct NavigatorConfig {
+    /// Alignment and inertial settings.
+    pub ins: InsConfig,
+    /// LDV aiding and calibration.
+    pub ldv: LdvFilterConfig,
+}
+
+/// Latest compensated velocity (the LDV reading turned into velocities with the calibration).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CompensatedVelocity {
+    /// Time, s.
+    pub t_s: f64,
+    /// Forward speed of O_g, m/s.
+    pub speed_g_mps: f64,
+    /// LDV-derived velocity of O_b in m axes.
+    pub v_b_m: Vec3,
+    /// LDV-derived velocity of O_b in n axes.
+    pub v_b_n: Vec3,
+}
+
+/// Snapshot of the navigator.
+#[derive(Debug, Clone, Copy)]
+pub struct NavigatorState {
+    /// Phase.
+    pub phase: Phase,
+    /// Navigation state of O_b.
+    pub nav: NavState,
+    /// Euler angles of b.
+    pub euler: Euler,
+    /// Gyro bias estimate, rad/s.
+    pub bias_g_b: Vec3,
+    /// Accelerometer bias estimate, m/s^2.
+    pub bias_a_b: Vec3,
+    /// Calibration estimate.
+    pub cal: LdvCalibration,
+    /// 1-sigma of the 8 calibration states.
+    pub cal_sigma: [f64; 8],
+    /// 1-sigma of the slip state.
+    pub slip_sigma: f64,
+    /// Covariance of the 8 calibration states.
+    pub cal_cov: Cov8,
+    /// Converged flags.
+    pub converged: [bool; 8],
+    /// Counters.
+    pub counters: LdvCounters,
+    /// NIS of the last LDV update attempt.
+    pub last_nis: f64,
+    /// Latest compensated velocity.
+    pub velocity: CompensatedVelocity,
+}
+
+const QUEUE: usize = 8;
+
+struct Aided {
+    sd: Strapdown,
+    filt: LdvFilter,
+    qc: Mat15,
+    bias_g_b: Vec3,
+    bias_a_b: Vec3,
+    prev: NavState,
+    dt_s: f64,
+    w_prev_b: Vec3,
+    w_cur_b: Vec3,
+    det: StationaryDetector<100>,
+    last_nis: f64,
+    velocity: CompensatedVelocity,
+}
+
+/// The navigator.
+pub struct Navigator {
+    cfg: NavigatorConfig,
+    ins: Ins,
+    aided: Option<Aided>,
+    queue: [Option<LdvSample>; QUEUE],
+    last_t_s: Option<f64>,
+    rejected_imu: u64,
+    ldv_dropped_queue: u64,
+}
+
+impl Navigator {
+    /// New navigator; a bad configuration names its field.
+    pub fn new(cfg: NavigatorConfig) -> Result<Self, NavError> {
+        let l = &cfg.ldv;
+        let pos = |field: &'static str, x: f64| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(NavError::Config { field, reason: format!("must be finite and > 0, got {x}") })
+            }
+        };
+        pos("ldv.ldv_sigma_frac", l.ldv_sigma_frac)?;
+        pos("ldv.ldv_sigma_floor_mps", l.ldv_sigma_floor_mps)?;
+        pos("ldv.nhc_sigma_lat_mps", l.nhc_sigma_lat_mps)?;
+        pos("ldv.nhc_sigma_up_mps", l.nhc_sigma_up_mps)?;
+        pos("ldv.gate_nis", l.gate_nis)?;
+        pos("ldv.zupt_sigma_mps", l.zupt_sigma_mps)?;
+        pos("ldv.prior_sigma.phi", l.prior_sigma.phi)?;
+        pos("ldv.prior_sigma.dk", l.prior_sigma.dk)?;
+        pos("ldv.prior_sigma.lever", l.prior_sigma.lever)?;
+        if !l.prior.is_finite() {
+            return Err(NavError::Config { field: "ldv.prior", reason: "non-finite value".into() });
+        }
+        if !(l.min_speed_mps.is_finite() && l.min_speed_mps >= 0.0) {
+            return Err(NavError::Config { field: "ldv.min_speed_mps", reason: "must be >= 0".into() });
+        }
+        Ok(Self {
+            ins: Ins::new(cfg.ins)?,
+            cfg,
+            aided: None,
+            queue: [None; QUEUE],
+            last_t_s: None,
+            rejected_imu: 0,
+            ldv_dropped_queue: 0,
+        })
+    }
+
+    /// Push one IMU epoch (raw increments). A rejected sample changes nothing.
+    pub fn push_imu(&mut self, s: &ImuIncrement) -> Result<(), NavError> {
+        if let Err(e) = check_imu(s, self.last_t_s, self.cfg.ins.max_dt_s) {
+            self.rejected_imu += 1;
+            return Err(e);
+        }
+        self.last_t_s = Some(s.t_s);
+        let Some(a) = self.aided.as_mut() else {
+            self.ins.push_imu(s)?;
+            if let Some((sd, p15)) = self.ins.aligned() {
+                let st = self.ins.state();
+                self.aided = Some(Aided {
+                    prev: *sd.state(),
+                    sd,
+                    filt: LdvFilter::new(&p15, self.cfg.ldv),
+                    qc: error_model::q_continuous(&self.cfg.ldv.noise),
+                    bias_g_b: st.bias_g_b,
+                    bias_a_b: st.bias_a_b,
+                    dt_s: s.dt_s,
+                    w_prev_b: (s.d_theta_b / s.dt_s) - st.bias_g_b,
+                    w_cur_b: (s.d_theta_b / s.dt_s) - st.bias_g_b,
+                    det: StationaryDetector::new(StationaryConfig { speed_max: 0.01, ..StationaryConfig::default() }),
+                    last_nis: 0.0,
+                    velocity: CompensatedVelocity::default(),
+                });
+                self.queue = [None; QUEUE];
+            }
+            return Ok(());
+        };
+        let inc = align::correct(s, &a.bias_g_b, &a.bias_a_b);
+        a.prev = *a.sd.state();
+        a.sd.update(&inc);
+        let s0 = a.prev;
+        let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
+        let f = error_model::f_matrix(&s0.c_nb(), &s0.v_n, &s0.pos, &f_n);
+        let (phi, qd) = error_model::discretise(&f, &a.qc, inc.dt_s);
+        a.filt.propagate(&phi, &qd);
+        a.dt_s = inc.dt_s;
+        a.w_prev_b = a.w_cur_b;
+        a.w_cur_b = inc.d_theta_b / inc.dt_s;
+        a.det.push_imu(&inc);
+        // Queued LDV samples now covered by this epoch.
+        for i in 0..QUEUE {
+            if let Some(l) = self.queue[i] {
+                if l.t_s <= s.t_s {
+                    self.queue[i] = None;
+                    Self::use_ldv(a, &l);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Push one LDV reading.
+    pub fn push_ldv(&mut self, l: &LdvSample) -> Result<LdvOutcome, NavError> {
+        let Some(a) = self.aided.as_mut() else {
+            return Ok(LdvOutcome::Aligning);
+        };
+        if !(l.t_s.is_finite() && l.speed_mps.is_finite()) || l.speed_mps.abs() > 150.0 {
+            a.filt.counters.invalid += 1;
+            return Err(NavError::NonFinite { what: "LDV sample", t_s: l.t_s });
+        }
+        let t_k = a.sd.state().t_s;
+        if l.t_s <= t_k {
+            if l.t_s <= a.prev.t_s {
+                a.filt.counters.late += 1;
+                return Err(NavError::NonMonotonic { t_s: l.t_s, prev_s: a.prev.t_s });
+            }
+            return Ok(Self::use_ldv(a, l));
+        }
+        match self.queue.iter_mut().find(|q| q.is_none()) {
+            Some(slot) => *slot = Some(*l),
+            None => {
+                // Full: the oldest sample gives way (counted).
+                self.ldv_dropped_queue += 1;
+                let oldest = (0..QUEUE).min_by(|&i, &j| {
+                    let ti = self.queue[i].map_or(f64::INFINITY, |q| q.t_s);
+                    let tj = self.queue[j].map_or(f64::INFINITY, |q| q.t_s);
+                    ti.total_cmp(&tj)
+                });
+                if let Some(i) = oldest {
+                    self.queue[i] = Some(*l);
+                }
+            }
+        }
+        Ok(LdvOutcome::Queued)
+    }
+
+    /// Use an LDV sample with `prev.t_s < t_l <= current t_s`.
+    fn use_ldv(a: &mut Aided, l: &LdvSample) -> LdvOutcome {
+        let cur = *a.sd.state();
+        let span = (cur.t_s - a.prev.t_s).max(1e-9);
+        let alpha = ((l.t_s - a.prev.t_s) / span).clamp(0.0, 1.0);
+        // (L.15) interpolation to the LDV time.
+        let v_n = a.prev.v_n + alpha * (cur.v_n - a.prev.v_n);
+        let q = a.prev.q_nb.slerp(&cur.q_nb, alpha);
+        let c_nb = q.to_rotation_matrix().into_inner();
+        let t_mid = cur.t_s - 0.5 * a.dt_s;
+        let w_ib_b = a.w_cur_b + (a.w_cur_b - a.w_prev_b) * ((l.t_s - t_mid) / a.dt_s);
+        let w_ie_n = earth::w_ie_n(cur.pos.lat_rad);
+        let w_eb_b = w_ib_b - c_nb.transpose() * w_ie_n;
+        let cfg = a.filt.cfg;
+        a.det.push_speed(l.speed_mps);
+        let (dx, outcome) = if l.speed_mps.abs() < cfg.min_speed_mps {
+            if a.det.is_stationary() {
+                // The residual motion a stationary verdict allows (|reading|
+                // up to the speed gate) is part of the ZUPT noise.
+                (a.filt.zupt(&v_n, cfg.zupt_sigma_mps + l.speed_mps.abs()), LdvOutcome::Zupt)
+            } else {
+                a.filt.counters.slow += 1;
+                (None, LdvOutcome::Slow)
+            }
+        } else {
+            let m = measure(&MeasInput { c_nb, v_n, w_eb_b, w_ie_n, reading_mps: l.speed_mps }, &a.filt.cal, &cfg.meas);
+            let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps) / (1.0 + a.filt.cal.dk);
+            let r = r_n(&m.c_nm, cfg.nhc_sigma_lat_mps, sig_fwd, cfg.nhc_sigma_up_mps);
+            let (dx, out) = a.filt.update(&m.z, &m.h, &r);
+            if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
+                a.last_nis = nis;
+            }
+            a.velocity = CompensatedVelocity { t_s: l.t_s, speed_g_mps: m.speed_g_mps, v_b_m: m.v_b_m, v_b_n: m.c_nm * m.v_b_m };
+            (dx, out)
+        };
+        if let Some(dx) = dx {
+            Self::feedback_sins(a, &dx);
+        }
+        outcome
+    }
+
+    /// Closed-loop feedback of the SINS states (A.4), also applied to the
+    /// previous epoch kept for interpolation.
+    fn feedback_sins(a: &mut Aided, dx: &XVec) {
+        let dx15 = dx.fixed_rows::<{ idx::N_SINS }>(0).into_owned();
+        let s = feedback(a.sd.state(), &dx15);
+        a.sd.set_state(s);
+        a.prev = feedback(&a.prev, &dx15);
+        a.bias_g_b += dx.fixed_rows::<3>(idx::at(idx::BG));
+        a.bias_a_b += dx.fixed_rows::<3>(idx::at(idx::BA));
+        a.w_cur_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
+        a.w_prev_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
+    }
+
+    /// The full covariance (None during alignment).
+    pub fn covariance(&self) -> Option<&crate::ldv_filter::PMat> {
+        self.aided.as_ref().map(|a| a.filt.covariance())
+    }
+
+    /// IMU samples rejected by the input rule.
+    pub fn rejected_imu(&self) -> u64 {
+        self.rejected_imu
+    }
+
+    /// LDV samples dropped because the wait queue was full.
+    pub fn ldv_dropped_queue(&self) -> u64 {
+        self.ldv_dropped_queue
+    }
+
+    /// Snapshot.
+    pub fn state(&self) -> NavigatorState {
+        match &self.aided {
+            None => {
+                let st = self.ins.state();
+                NavigatorState {
+                    phase: st.phase,
+                    nav: st.nav,
+                    euler: st.euler,
+                    bias_g_b: st.bias_g_b,
+                    bias_a_b: st.bias_a_b,
+                    cal: self.cfg.ldv.prior,
+                    cal_sigma: [f64::NAN; 8],
+                    slip_sigma: f64::NAN,
+                    cal_cov: Cov8::from_element(f64::NAN),
+                    converged: [false; 8],
+                    counters: LdvCounters::default(),
+                    last_nis: f64::NAN,
+                    velocity: CompensatedVelocity::default(),
+                }
+            }
+            Some(a) => {
+                let nav = *a.sd.state();
+                NavigatorState {
+                    phase: Phase::Navigating,
+                    euler: euler_from_c_nb(&nav.c_nb()),
+                    nav,
+                    bias_g_b: a.bias_g_b,
+                    bias_a_b: a.bias_a_b,
+                    cal: a.filt.cal,
+                    cal_sigma: a.filt.sigma8(),
+                    slip_sigma: a.filt.sigma_slip(),
+                    cal_cov: a.filt.cov8(),
+                    converged: a.filt.converged8(),
+                    counters: a.filt.counters,
+                    last_nis: a.last_nis,
+                    velocity: a.velocity,
+                }
+            }
+        }
+    }
+}
