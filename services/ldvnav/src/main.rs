@@ -1,9 +1,13 @@
 //! `ldvnav`: command-line tools of ldv-nav. A thin shell: argument parsing,
 //! files and printing here; all navigation mathematics in nav-core.
 mod cmd_align;
+mod cmd_calibrate;
+mod cmd_deadreckon;
 mod cmd_demo;
 mod cmd_simulate;
 mod drive;
+mod plots;
+mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -20,6 +24,10 @@ enum Cmd {
     Simulate(cmd_simulate::Args),
     /// Static alignment of an IMU file: attitude, heading, biases and sigmas.
     Align(cmd_align::Args),
+    /// Online calibration of the LDV over a recorded drive.
+    Calibrate(cmd_calibrate::Args),
+    /// Dead reckoning (raw / scale_misalignment / full) against a reference.
+    Deadreckon(cmd_deadreckon::Args),
     /// The end-to-end demonstration on a simulated 40-minute drive.
     Demo(cmd_demo::Args),
 }
@@ -28,6 +36,8 @@ fn main() -> anyhow::Result<()> {
     match Cli::parse().cmd {
         Cmd::Simulate(a) => cmd_simulate::run(&a),
         Cmd::Align(a) => cmd_align::run(&a),
+        Cmd::Calibrate(a) => cmd_calibrate::run(&a),
+        Cmd::Deadreckon(a) => cmd_deadreckon::run(&a),
         Cmd::Demo(a) => cmd_demo::run(&a),
     }
 }

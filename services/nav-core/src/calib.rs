@@ -18,7 +18,9 @@ impl std::str::FromStr for LdvModelKind {
         match s {
             "carrier-centre" | "carrier-center" => Ok(Self::CarrierCentre),
             "traditional" => Ok(Self::Traditional),
-            o => Err(format!("unknown model '{o}' (expected carrier-centre or traditional)")),
+            o => Err(format!(
+                "unknown model '{o}' (expected carrier-centre or traditional)"
+            )),
         }
     }
 }
@@ -50,17 +52,30 @@ pub struct LdvCalibration {
     pub l_mg_z: f64,
     /// Slip angle per lateral acceleration, rad per m/s^2.
     pub slip: f64,
+    /// Body pitch against the road per forward acceleration, rad per m/s^2.
+    pub pitch_c: f64,
 }
 
 impl LdvCalibration {
     /// The 8 paper parameters in state order `[phi_x, phi_z, dk, l_bg(3), l_mg_x, l_mg_z]`.
     pub fn as_array(&self) -> [f64; 8] {
-        [self.phi_x, self.phi_z, self.dk, self.l_bg_m[0], self.l_bg_m[1], self.l_bg_m[2], self.l_mg_x, self.l_mg_z]
+        [
+            self.phi_x,
+            self.phi_z,
+            self.dk,
+            self.l_bg_m[0],
+            self.l_bg_m[1],
+            self.l_bg_m[2],
+            self.l_mg_x,
+            self.l_mg_z,
+        ]
     }
 
     /// All finite.
     pub fn is_finite(&self) -> bool {
-        self.as_array().iter().all(|x| x.is_finite()) && self.slip.is_finite()
+        self.as_array().iter().all(|x| x.is_finite())
+            && self.slip.is_finite()
+            && self.pitch_c.is_finite()
     }
 }
 
@@ -75,10 +90,18 @@ pub struct CalibrationSigma {
     pub lever: f64,
     /// Slip coefficient, rad per m/s^2 (used only when the slip state is on).
     pub slip: f64,
+    /// Pitch compliance, rad per m/s^2 (used only when that state is on).
+    pub pitch_c: f64,
 }
 
 impl Default for CalibrationSigma {
     fn default() -> Self {
-        Self { phi: 1.0f64.to_radians(), dk: 5e-3, lever: 1.0, slip: 0.5f64.to_radians() }
+        Self {
+            phi: 1.0f64.to_radians(),
+            dk: 5e-3,
+            lever: 1.0,
+            slip: 0.5f64.to_radians(),
+            pitch_c: 1.0f64.to_radians(),
+        }
     }
 }

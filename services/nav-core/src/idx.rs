@@ -37,9 +37,13 @@ pub const L_MG_X: usize = 21;
 pub const L_MG_Z: usize = 22;
 /// Optional tyre-slip state: slip angle per lateral acceleration (rad per m/s^2).
 pub const SLIP: usize = 23;
-/// Total number of states of the calibration filter (23 + the optional slip state;
-/// with slip off its variance is zero and the filter is the paper's 23-state one).
-pub const N: usize = 24;
+/// Optional suspension state: body pitch against the road per forward
+/// acceleration (rad per m/s^2).
+pub const PITCH_C: usize = 24;
+/// Total number of states of the calibration filter: the paper's 23 plus the
+/// optional slip and pitch-compliance states (an option that is off keeps
+/// zero variance and no H entries, so the filter is then the paper's 23-state one).
+pub const N: usize = 25;
 /// The 8 calibration states of the paper, in its order.
 pub const CAL: Range<usize> = 15..23;
 /// Number of paper calibration states.

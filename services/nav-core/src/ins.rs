@@ -68,14 +68,24 @@ impl InsConfig {
 /// `0 < dt <= max_dt`, time strictly after the previous accepted sample.
 pub fn check_imu(s: &ImuIncrement, last_t_s: Option<f64>, max_dt_s: f64) -> Result<(), NavError> {
     if !s.is_finite() {
-        return Err(NavError::NonFinite { what: "IMU sample", t_s: s.t_s });
+        return Err(NavError::NonFinite {
+            what: "IMU sample",
+            t_s: s.t_s,
+        });
     }
     if !positive(s.dt_s) || s.dt_s > max_dt_s {
-        return Err(NavError::BadInterval { t_s: s.t_s, dt_s: s.dt_s, max_s: max_dt_s });
+        return Err(NavError::BadInterval {
+            t_s: s.t_s,
+            dt_s: s.dt_s,
+            max_s: max_dt_s,
+        });
     }
     if let Some(prev) = last_t_s {
         if s.t_s <= prev {
-            return Err(NavError::NonMonotonic { t_s: s.t_s, prev_s: prev });
+            return Err(NavError::NonMonotonic {
+                t_s: s.t_s,
+                prev_s: prev,
+            });
         }
     }
     Ok(())

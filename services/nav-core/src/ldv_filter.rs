@@ -50,7 +50,12 @@ impl Default for LdvFilterConfig {
         let phi = (0.005f64 / 3.0).to_radians();
         let lev = 0.005 / 3.0;
         Self {
-            meas: MeasOptions { model: LdvModelKind::CarrierCentre, exact_rotation: true, slip_state: false },
+            meas: MeasOptions {
+                model: LdvModelKind::CarrierCentre,
+                exact_rotation: true,
+                slip_state: false,
+                pitch_state: false,
+            },
             ldv_sigma_frac: 1e-3,
             ldv_sigma_floor_mps: 2e-3,
             nhc_sigma_lat_mps: 0.02,
@@ -137,8 +142,16 @@ impl LdvFilter {
             if cfg.meas.slip_state {
                 set(idx::SLIP, s.slip);
             }
+            if cfg.meas.pitch_state {
+                set(idx::PITCH_C, s.pitch_c);
+            }
         }
-        Self { kf: Kf::new(p), cal: cfg.prior, cfg, counters: LdvCounters::default() }
+        Self {
+            kf: Kf::new(p),
+            cal: cfg.prior,
+            cfg,
+            counters: LdvCounters::default(),
+        }
     }
 
     /// Covariance propagation exploiting the block structure, eq. (L.11):
@@ -147,13 +160,15 @@ impl LdvFilter {
     pub fn propagate(&mut self, phi: &Mat15, qd: &Mat15) {
         let p = &mut self.kf.p;
         let a = p.fixed_view::<15, 15>(0, 0).into_owned();
-        let b = p.fixed_view::<15, 9>(0, 15).into_owned();
+        let b = p.fixed_view::<15, { idx::N - 15 }>(0, 15).into_owned();
         let a1 = phi * a * phi.transpose() + qd;
         let a1 = 0.5 * (a1 + a1.transpose());
         let b1 = phi * b;
         p.fixed_view_mut::<15, 15>(0, 0).copy_from(&a1);
-        p.fixed_view_mut::<15, 9>(0, 15).copy_from(&b1);
-        p.fixed_view_mut::<9, 15>(15, 0).copy_from(&b1.transpose());
+        p.fixed_view_mut::<15, { idx::N - 15 }>(0, 15)
+            .copy_from(&b1);
+        p.fixed_view_mut::<{ idx::N - 15 }, 15>(15, 0)
+            .copy_from(&b1.transpose());
     }
 
     /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to feed back.
@@ -178,7 +193,8 @@ impl LdvFilter {
     /// Zero-velocity update: `z = v_n`, `H = [0 I 0 ...]`, noise `sigma_mps`.
     pub fn zupt(&mut self, v_n: &Vec3, sigma_mps: f64) -> Option<XVec> {
         let mut h = HMat::zeros();
-        h.fixed_view_mut::<3, 3>(0, at(idx::VEL)).copy_from(&Mat3::identity());
+        h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
+            .copy_from(&Mat3::identity());
         let r = Mat3::identity() * sigma_mps.powi(2);
         let out = self.kf.update(v_n, &h, &r)?;
         self.counters.zupts += 1;
@@ -196,6 +212,7 @@ impl LdvFilter {
         c.l_mg_x += dx[idx::L_MG_X];
         c.l_mg_z += dx[idx::L_MG_Z];
         c.slip += dx[idx::SLIP];
+        c.pitch_c += dx[idx::PITCH_C];
     }
 
     /// Full covariance.
@@ -205,7 +222,10 @@ impl LdvFilter {
 
     /// Covariance of the 8 calibration states.
     pub fn cov8(&self) -> Cov8 {
-        self.kf.p.fixed_view::<8, 8>(at(idx::CAL), at(idx::CAL)).into_owned()
+        self.kf
+            .p
+            .fixed_view::<8, 8>(at(idx::CAL), at(idx::CAL))
+            .into_owned()
     }
 
     /// 1-sigma of the 8 calibration states.
@@ -217,6 +237,11 @@ impl LdvFilter {
     /// 1-sigma of the slip state.
     pub fn sigma_slip(&self) -> f64 {
         self.kf.p[(idx::SLIP, idx::SLIP)].max(0.0).sqrt()
+    }
+
+    /// 1-sigma of the pitch-compliance state.
+    pub fn sigma_pitch_c(&self) -> f64 {
+        self.kf.p[(idx::PITCH_C, idx::PITCH_C)].max(0.0).sqrt()
     }
 
     /// Converged flags (sigma below the configured threshold).

@@ -21,8 +21,10 @@ pub struct MeasOptions {
     pub model: LdvModelKind,
     /// Misalignment as an exact rotation (true) or the paper's `I - [phi x]`.
     pub exact_rotation: bool,
-    /// Estimate the tyre-slip coefficient (24th state).
+    /// Estimate the tyre-slip coefficient (state [`idx::SLIP`]).
     pub slip_state: bool,
+    /// Estimate the suspension pitch compliance (state [`idx::PITCH_C`]).
+    pub pitch_state: bool,
 }
 
 /// Inputs at the LDV sample time.
@@ -38,6 +40,8 @@ pub struct MeasInput {
     pub w_ie_n: Vec3,
     /// LDV reading, m/s.
     pub reading_mps: f64,
+    /// Forward acceleration of the car (m axes), m/s^2; used by the pitch-compliance state.
+    pub accel_fwd_mps2: f64,
 }
 
 /// Prediction, residual and Jacobian.
@@ -68,7 +72,14 @@ pub fn misalignment(phi_x: f64, phi_z: f64, exact: bool) -> [Mat3; 6] {
         let c_mb = rz * rx;
         let d_mb_x = rz * rx * ex;
         let d_mb_z = rz * ez * rx;
-        [c_mb.transpose(), d_mb_x.transpose(), d_mb_z.transpose(), c_mb, d_mb_x, d_mb_z]
+        [
+            c_mb.transpose(),
+            d_mb_x.transpose(),
+            d_mb_z.transpose(),
+            c_mb,
+            d_mb_x,
+            d_mb_z,
+        ]
     } else {
         let p = skew(&Vec3::new(phi_x, 0.0, phi_z));
         [Mat3::identity() - p, -ex, -ez, Mat3::identity() + p, ex, ez]
@@ -77,7 +88,8 @@ pub fn misalignment(phi_x: f64, phi_z: f64, exact: bool) -> [Mat3; 6] {
 
 /// Evaluate the model at the current estimates, eq. (L.1)-(L.9).
 pub fn measure(inp: &MeasInput, cal: &LdvCalibration, opt: &MeasOptions) -> MeasOut {
-    let [c_bm, dbm_x, dbm_z, c_mb, dmb_x, dmb_z] = misalignment(cal.phi_x, cal.phi_z, opt.exact_rotation);
+    let [c_bm, dbm_x, dbm_z, c_mb, dmb_x, dmb_z] =
+        misalignment(cal.phi_x, cal.phi_z, opt.exact_rotation);
     let c_nm = inp.c_nb * c_bm;
     let w = c_mb * inp.w_eb_b; // w_em_m (L.1)
     let y = inp.reading_mps;
@@ -90,17 +102,24 @@ pub fn measure(inp: &MeasInput, cal: &LdvCalibration, opt: &MeasOptions) -> Meas
             // (L.2): forward speed of O_g from the reading.
             let v = y / sf - (w[2] * lx - w[0] * lz);
             let s = if opt.slip_state { cal.slip } else { 0.0 };
-            // (L.3): velocity of O_g (NHC, optional slip) plus the lever arm to O_b.
-            let u = Vec3::new(s * v * v * w[2], v, 0.0) + w.cross(&cal.l_bg_m);
-            let a = Vec3::new(2.0 * s * v * w[2], 1.0, 0.0);
+            let cp = if opt.pitch_state { cal.pitch_c } else { 0.0 };
+            let af = inp.accel_fwd_mps2;
+            // (L.3): velocity of O_g (NHC, optional slip and suspension pitch)
+            // plus the lever arm to O_b.
+            let u = Vec3::new(s * v * v * w[2], v, -cp * v * af) + w.cross(&cal.l_bg_m);
+            let a = Vec3::new(2.0 * s * v * w[2], 1.0, -cp * af);
             let dv_dw = nalgebra::RowVector3::new(lz, 0.0, -lx);
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
             g_w[(0, 2)] += s * v * v;
-            h.fixed_view_mut::<3, 3>(0, at(idx::L_BG)).copy_from(&(c_nm * skew(&w)));
+            h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
+                .copy_from(&(c_nm * skew(&w)));
             h.set_column(idx::L_MG_X, &(c_nm * a * (-w[2])));
             h.set_column(idx::L_MG_Z, &(c_nm * a * w[0]));
             if opt.slip_state {
                 h.set_column(idx::SLIP, &(c_nm * Vec3::new(v * v * w[2], 0.0, 0.0)));
+            }
+            if opt.pitch_state {
+                h.set_column(idx::PITCH_C, &(c_nm * Vec3::new(0.0, 0.0, -v * af)));
             }
             (u, v, a, g_w)
         }
@@ -108,7 +127,8 @@ pub fn measure(inp: &MeasInput, cal: &LdvCalibration, opt: &MeasOptions) -> Meas
             // (L.9): the reading taken as the full velocity of O_m; l = O_b -> O_m.
             let v = y / sf;
             let u = Vec3::new(0.0, v, 0.0) - w.cross(&cal.l_bg_m);
-            h.fixed_view_mut::<3, 3>(0, at(idx::L_BG)).copy_from(&(-c_nm * skew(&w)));
+            h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
+                .copy_from(&(-c_nm * skew(&w)));
             (u, v, Vec3::y(), skew(&cal.l_bg_m))
         }
     };
@@ -116,22 +136,42 @@ pub fn measure(inp: &MeasInput, cal: &LdvCalibration, opt: &MeasOptions) -> Meas
     // (L.5)
     let z = inp.v_n - v_ldv_n;
     // (L.6) SINS columns.
-    h.fixed_view_mut::<3, 3>(0, at(idx::VEL)).copy_from(&Mat3::identity());
+    h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
+        .copy_from(&Mat3::identity());
     let c_bn = inp.c_nb.transpose();
     let via_w = c_nm * g_w * c_mb; // dZ/d(w_eb_b) = -via_w
-    h.fixed_view_mut::<3, 3>(0, at(idx::PHI)).copy_from(&(-skew(&v_ldv_n) - via_w * c_bn * skew(&inp.w_ie_n)));
-    h.fixed_view_mut::<3, 3>(0, at(idx::BG)).copy_from(&(-via_w));
+    h.fixed_view_mut::<3, 3>(0, at(idx::PHI))
+        .copy_from(&(-skew(&v_ldv_n) - via_w * c_bn * skew(&inp.w_ie_n)));
+    h.fixed_view_mut::<3, 3>(0, at(idx::BG))
+        .copy_from(&(-via_w));
     // (L.7) misalignment, scale factor.
     let cg = c_nm * g_w;
-    h.set_column(idx::MIS_X, &(inp.c_nb * dbm_x * u + cg * dmb_x * inp.w_eb_b));
-    h.set_column(idx::MIS_Z, &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b));
+    h.set_column(
+        idx::MIS_X,
+        &(inp.c_nb * dbm_x * u + cg * dmb_x * inp.w_eb_b),
+    );
+    h.set_column(
+        idx::MIS_Z,
+        &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b),
+    );
     h.set_column(idx::DK, &(-c_nm * a * (y / (sf * sf))));
-    MeasOut { z, h, c_nm, speed_g_mps: v, v_b_m: u, w_em_m: w }
+    MeasOut {
+        z,
+        h,
+        c_nm,
+        speed_g_mps: v,
+        v_b_m: u,
+        w_em_m: w,
+    }
 }
 
 /// Measurement noise in n axes, eq. (L.10): independent rows in m axes
 /// (lateral NHC, LDV, vertical NHC) rotated into n: `R_n = c_nm R_m c_nm^T`.
 pub fn r_n(c_nm: &Mat3, sigma_lat: f64, sigma_fwd: f64, sigma_up: f64) -> Mat3 {
-    let rm = Mat3::from_diagonal(&Vec3::new(sigma_lat * sigma_lat, sigma_fwd * sigma_fwd, sigma_up * sigma_up));
+    let rm = Mat3::from_diagonal(&Vec3::new(
+        sigma_lat * sigma_lat,
+        sigma_fwd * sigma_fwd,
+        sigma_up * sigma_up,
+    ));
     c_nm * rm * c_nm.transpose()
 }

@@ -36,6 +36,7 @@
 
 pub mod align;
 pub mod calib;
+pub mod dr;
 pub mod earth;
 pub mod error;
 pub mod error_model;
@@ -44,8 +45,8 @@ pub mod ins;
 pub mod kf;
 pub mod ldv_filter;
 pub mod ldv_meas;
-pub mod navigator;
 pub mod mech;
+pub mod navigator;
 pub mod rotation;
 pub mod stationary;
 pub mod types;

@@ -80,9 +80,6 @@ impl Strapdown {
         let pos1 = advance(&s0.pos, &v_avg, dt);
 
         // --- attitude, eq. (M.6)-(M.8) ---
-        // Body rotation vector with coning compensation, eq. (M.6).
-        let phi_b = dth + dth_p.cross(&dth) / 12.0;
-        let q_bb = UnitQuaternion::from_scaled_axis(phi_b);
         // n-frame rotation with the updated mid-interval velocity and position, eq. (M.7).
         let pos_m2 = Geodetic {
             lat_rad: 0.5 * (s0.pos.lat_rad + pos1.lat_rad),
@@ -90,10 +87,7 @@ impl Strapdown {
             h_m: 0.5 * (s0.pos.h_m + pos1.h_m),
         };
         let zeta2 = (earth::w_ie_n(pos_m2.lat_rad) + earth::w_en_n(&pos_m2, &v_avg)) * dt;
-        let q_nn = UnitQuaternion::from_scaled_axis(-zeta2);
-        // eq. (M.8)
-        let mut q1 = q_nn * s0.q_nb * q_bb;
-        q1.renormalize();
+        let q1 = attitude_step(&s0.q_nb, &dth, &dth_p, &zeta2);
 
         self.v_prev_n = s0.v_n;
         self.prev = Some(*inc);
@@ -104,6 +98,22 @@ impl Strapdown {
             pos: pos1,
         };
     }
+}
+
+/// Attitude update, eq. (M.6)-(M.8): body rotation vector with coning
+/// compensation `phi_b = dth + dth_prev x dth / 12`, n-frame rotation `-zeta`,
+/// `q_nb(k) = exp(-zeta) q_nb(k-1) exp(phi_b)`, renormalised.
+pub fn attitude_step(
+    q_nb: &UnitQuaternion<f64>,
+    dth: &Vec3,
+    dth_prev: &Vec3,
+    zeta: &Vec3,
+) -> UnitQuaternion<f64> {
+    let phi_b = dth + dth_prev.cross(dth) / 12.0;
+    let mut q =
+        UnitQuaternion::from_scaled_axis(-zeta) * q_nb * UnitQuaternion::from_scaled_axis(phi_b);
+    q.renormalize();
+    q
 }
 
 /// Advance a position by a constant velocity over `dt` with the radii at the

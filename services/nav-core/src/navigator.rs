@@ -70,6 +70,8 @@ pub struct NavigatorState {
     pub cal_sigma: [f64; 8],
     /// 1-sigma of the slip state.
     pub slip_sigma: f64,
+    /// 1-sigma of the pitch-compliance state.
+    pub pitch_c_sigma: f64,
     /// Covariance of the 8 calibration states.
     pub cal_cov: Cov8,
     /// Converged flags.
@@ -94,6 +96,7 @@ struct Aided {
     dt_s: f64,
     w_prev_b: Vec3,
     w_cur_b: Vec3,
+    v_prev_n: Vec3,
     det: StationaryDetector<100>,
     last_nis: f64,
     velocity: CompensatedVelocity,
@@ -118,7 +121,10 @@ impl Navigator {
             if x.is_finite() && x > 0.0 {
                 Ok(())
             } else {
-                Err(NavError::Config { field, reason: format!("must be finite and > 0, got {x}") })
+                Err(NavError::Config {
+                    field,
+                    reason: format!("must be finite and > 0, got {x}"),
+                })
             }
         };
         pos("ldv.ldv_sigma_frac", l.ldv_sigma_frac)?;
@@ -131,10 +137,16 @@ impl Navigator {
         pos("ldv.prior_sigma.dk", l.prior_sigma.dk)?;
         pos("ldv.prior_sigma.lever", l.prior_sigma.lever)?;
         if !l.prior.is_finite() {
-            return Err(NavError::Config { field: "ldv.prior", reason: "non-finite value".into() });
+            return Err(NavError::Config {
+                field: "ldv.prior",
+                reason: "non-finite value".into(),
+            });
         }
         if !(l.min_speed_mps.is_finite() && l.min_speed_mps >= 0.0) {
-            return Err(NavError::Config { field: "ldv.min_speed_mps", reason: "must be >= 0".into() });
+            return Err(NavError::Config {
+                field: "ldv.min_speed_mps",
+                reason: "must be >= 0".into(),
+            });
         }
         Ok(Self {
             ins: Ins::new(cfg.ins)?,
@@ -168,7 +180,11 @@ impl Navigator {
                     dt_s: s.dt_s,
                     w_prev_b: (s.d_theta_b / s.dt_s) - st.bias_g_b,
                     w_cur_b: (s.d_theta_b / s.dt_s) - st.bias_g_b,
-                    det: StationaryDetector::new(StationaryConfig { speed_max: 0.01, ..StationaryConfig::default() }),
+                    v_prev_n: Vec3::zeros(),
+                    det: StationaryDetector::new(StationaryConfig {
+                        speed_max: 0.01,
+                        ..StationaryConfig::default()
+                    }),
                     last_nis: 0.0,
                     velocity: CompensatedVelocity::default(),
                 });
@@ -178,6 +194,7 @@ impl Navigator {
         };
         let inc = align::correct(s, &a.bias_g_b, &a.bias_a_b);
         a.prev = *a.sd.state();
+        a.v_prev_n = a.prev.v_n;
         a.sd.update(&inc);
         let s0 = a.prev;
         let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
@@ -207,13 +224,19 @@ impl Navigator {
         };
         if !(l.t_s.is_finite() && l.speed_mps.is_finite()) || l.speed_mps.abs() > 150.0 {
             a.filt.counters.invalid += 1;
-            return Err(NavError::NonFinite { what: "LDV sample", t_s: l.t_s });
+            return Err(NavError::NonFinite {
+                what: "LDV sample",
+                t_s: l.t_s,
+            });
         }
         let t_k = a.sd.state().t_s;
         if l.t_s <= t_k {
             if l.t_s <= a.prev.t_s {
                 a.filt.counters.late += 1;
-                return Err(NavError::NonMonotonic { t_s: l.t_s, prev_s: a.prev.t_s });
+                return Err(NavError::NonMonotonic {
+                    t_s: l.t_s,
+                    prev_s: a.prev.t_s,
+                });
             }
             return Ok(Self::use_ldv(a, l));
         }
@@ -254,20 +277,54 @@ impl Navigator {
             if a.det.is_stationary() {
                 // The residual motion a stationary verdict allows (|reading|
                 // up to the speed gate) is part of the ZUPT noise.
-                (a.filt.zupt(&v_n, cfg.zupt_sigma_mps + l.speed_mps.abs()), LdvOutcome::Zupt)
+                (
+                    a.filt.zupt(&v_n, cfg.zupt_sigma_mps + l.speed_mps.abs()),
+                    LdvOutcome::Zupt,
+                )
             } else {
                 a.filt.counters.slow += 1;
                 (None, LdvOutcome::Slow)
             }
         } else {
-            let m = measure(&MeasInput { c_nb, v_n, w_eb_b, w_ie_n, reading_mps: l.speed_mps }, &a.filt.cal, &cfg.meas);
-            let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps) / (1.0 + a.filt.cal.dk);
-            let r = r_n(&m.c_nm, cfg.nhc_sigma_lat_mps, sig_fwd, cfg.nhc_sigma_up_mps);
+            // Forward acceleration of the car over the last IMU interval (m axes).
+            let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
+            let c_nm = c_nb
+                * crate::ldv_meas::misalignment(
+                    a.filt.cal.phi_x,
+                    a.filt.cal.phi_z,
+                    cfg.meas.exact_rotation,
+                )[0];
+            let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
+            let m = measure(
+                &MeasInput {
+                    c_nb,
+                    v_n,
+                    w_eb_b,
+                    w_ie_n,
+                    reading_mps: l.speed_mps,
+                    accel_fwd_mps2,
+                },
+                &a.filt.cal,
+                &cfg.meas,
+            );
+            let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps)
+                / (1.0 + a.filt.cal.dk);
+            let r = r_n(
+                &m.c_nm,
+                cfg.nhc_sigma_lat_mps,
+                sig_fwd,
+                cfg.nhc_sigma_up_mps,
+            );
             let (dx, out) = a.filt.update(&m.z, &m.h, &r);
             if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
                 a.last_nis = nis;
             }
-            a.velocity = CompensatedVelocity { t_s: l.t_s, speed_g_mps: m.speed_g_mps, v_b_m: m.v_b_m, v_b_n: m.c_nm * m.v_b_m };
+            a.velocity = CompensatedVelocity {
+                t_s: l.t_s,
+                speed_g_mps: m.speed_g_mps,
+                v_b_m: m.v_b_m,
+                v_b_n: m.c_nm * m.v_b_m,
+            };
             (dx, out)
         };
         if let Some(dx) = dx {
@@ -318,6 +375,7 @@ impl Navigator {
                     cal: self.cfg.ldv.prior,
                     cal_sigma: [f64::NAN; 8],
                     slip_sigma: f64::NAN,
+                    pitch_c_sigma: f64::NAN,
                     cal_cov: Cov8::from_element(f64::NAN),
                     converged: [false; 8],
                     counters: LdvCounters::default(),
@@ -336,6 +394,7 @@ impl Navigator {
                     cal: a.filt.cal,
                     cal_sigma: a.filt.sigma8(),
                     slip_sigma: a.filt.sigma_slip(),
+                    pitch_c_sigma: a.filt.sigma_pitch_c(),
                     cal_cov: a.filt.cov8(),
                     converged: a.filt.converged8(),
                     counters: a.filt.counters,

@@ -27,15 +27,42 @@ fn truth(opt: &MeasOptions) -> Truth {
         l_bg_m: Vec3::new(0.05, -0.70, 0.26),
         l_mg_x: 0.99,
         l_mg_z: 0.18,
-        slip: if opt.slip_state { 0.2f64.to_radians() } else { 0.0 },
+        slip: if opt.slip_state {
+            0.2f64.to_radians()
+        } else {
+            0.0
+        },
+        pitch_c: if opt.pitch_state {
+            0.3f64.to_radians()
+        } else {
+            0.0
+        },
     };
     let c_nb = c_nb_from_euler(&Euler::from_deg(1.5, -2.0, 35.0));
     let w_ie_n = earth::w_ie_n(28.2f64.to_radians());
     let w_eb_b = Vec3::new(0.03, -0.05, 0.28);
     // A consistent truth: choose the reading, then the SINS velocity the model implies.
     let y = 12.3;
-    let m = measure(&MeasInput { c_nb, v_n: Vec3::zeros(), w_eb_b, w_ie_n, reading_mps: y }, &cal, opt);
-    Truth { c_nb, w_eb_b, w_ie_n, cal, v_n: -m.z, y }
+    let m = measure(
+        &MeasInput {
+            c_nb,
+            v_n: Vec3::zeros(),
+            w_eb_b,
+            w_ie_n,
+            reading_mps: y,
+            accel_fwd_mps2: 0.8,
+        },
+        &cal,
+        opt,
+    );
+    Truth {
+        c_nb,
+        w_eb_b,
+        w_ie_n,
+        cal,
+        v_n: -m.z,
+        y,
+    }
 }
 
 /// Z for an error state dx: computed = truth perturbed as the error states define.
@@ -53,14 +80,41 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
     cal.l_mg_x -= dx[idx::L_MG_X];
     cal.l_mg_z -= dx[idx::L_MG_Z];
     cal.slip -= dx[idx::SLIP];
+    cal.pitch_c -= dx[idx::PITCH_C];
     let v_n = t.v_n + dx.fixed_rows::<3>(at(idx::VEL));
-    measure(&MeasInput { c_nb, v_n, w_eb_b, w_ie_n: t.w_ie_n, reading_mps: t.y }, &cal, opt).z
+    measure(
+        &MeasInput {
+            c_nb,
+            v_n,
+            w_eb_b,
+            w_ie_n: t.w_ie_n,
+            reading_mps: t.y,
+            accel_fwd_mps2: 0.8,
+        },
+        &cal,
+        opt,
+    )
+    .z
 }
 
 fn check(opt: MeasOptions) {
     let t = truth(&opt);
-    assert!(z_of(&t, &X::zeros(), &opt).norm() < 1e-12, "truth not consistent");
-    let m = measure(&MeasInput { c_nb: t.c_nb, v_n: t.v_n, w_eb_b: t.w_eb_b, w_ie_n: t.w_ie_n, reading_mps: t.y }, &t.cal, &opt);
+    assert!(
+        z_of(&t, &X::zeros(), &opt).norm() < 1e-12,
+        "truth not consistent"
+    );
+    let m = measure(
+        &MeasInput {
+            c_nb: t.c_nb,
+            v_n: t.v_n,
+            w_eb_b: t.w_eb_b,
+            w_ie_n: t.w_ie_n,
+            reading_mps: t.y,
+            accel_fwd_mps2: 0.8,
+        },
+        &t.cal,
+        &opt,
+    );
     for j in 0..idx::N {
         let h = match j {
             _ if idx::POS.contains(&j) => 1e-7,
@@ -73,28 +127,61 @@ fn check(opt: MeasOptions) {
         let an: Vec3 = m.h.column(j).into_owned();
         let scale = fd.norm().max(an.norm()).max(1e-9);
         let rel = (fd - an).norm() / scale;
-        assert!(rel < 1e-6, "{opt:?}: column {j}: analytic {an:?} vs FD {fd:?} (rel {rel:.2e})");
+        assert!(
+            rel < 1e-6,
+            "{opt:?}: column {j}: analytic {an:?} vs FD {fd:?} (rel {rel:.2e})"
+        );
     }
 }
 
 #[test]
 fn jacobian_carrier_centre_exact() {
-    check(MeasOptions { model: LdvModelKind::CarrierCentre, exact_rotation: true, slip_state: false });
+    check(MeasOptions {
+        model: LdvModelKind::CarrierCentre,
+        exact_rotation: true,
+        slip_state: false,
+        pitch_state: false,
+    });
 }
 
 #[test]
 fn jacobian_carrier_centre_exact_with_slip() {
-    check(MeasOptions { model: LdvModelKind::CarrierCentre, exact_rotation: true, slip_state: true });
+    check(MeasOptions {
+        model: LdvModelKind::CarrierCentre,
+        exact_rotation: true,
+        slip_state: true,
+        pitch_state: false,
+    });
+}
+
+#[test]
+fn jacobian_carrier_centre_exact_with_slip_and_pitch() {
+    check(MeasOptions {
+        model: LdvModelKind::CarrierCentre,
+        exact_rotation: true,
+        slip_state: true,
+        pitch_state: true,
+    });
 }
 
 #[test]
 fn jacobian_carrier_centre_small_angle() {
-    check(MeasOptions { model: LdvModelKind::CarrierCentre, exact_rotation: false, slip_state: false });
+    check(MeasOptions {
+        model: LdvModelKind::CarrierCentre,
+        exact_rotation: false,
+        slip_state: false,
+        pitch_state: false,
+    });
 }
 
 #[test]
 fn jacobian_traditional() {
-    check(MeasOptions { model: LdvModelKind::Traditional, exact_rotation: true, slip_state: false });
+    check(MeasOptions {
+        model: LdvModelKind::Traditional,
+        exact_rotation: true,
+        slip_state: false,
+        pitch_state: false,
+    });
 }
 
 #[test]

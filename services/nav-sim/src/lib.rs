@@ -240,10 +240,17 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
             let mut reading = true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs();
             let u: f64 = rand::Rng::gen(&mut rng_l);
             if u < f.outlier_prob && v_om[1].abs() > 0.5 {
-                let sign = if rand::Rng::gen::<bool>(&mut rng_l) { 1.0 } else { -1.0 };
+                let sign = if rand::Rng::gen::<bool>(&mut rng_l) {
+                    1.0
+                } else {
+                    -1.0
+                };
                 reading += sign * f.outlier_mps;
             }
-            ldv.push(LdvReading { t_s: t, speed_mps: reading });
+            ldv.push(LdvReading {
+                t_s: t,
+                speed_mps: reading,
+            });
         }
         j += 1;
     }

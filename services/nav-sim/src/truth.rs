@@ -90,7 +90,12 @@ pub fn body(profile: &Profile, dyn_: &VehicleDynamics, t: f64) -> Body {
         0.0
     };
     let v_m = rx.transpose() * Vec3::new(slip, v, 0.0) + Vec3::new(0.0, 0.0, heave);
-    Body { c_nm, w_nm_m, v_m, speed_mps: v }
+    Body {
+        c_nm,
+        w_nm_m,
+        v_m,
+        speed_mps: v,
+    }
 }
 
 /// 5-point central difference of a vector function of time (error ~1e-12 relative).
@@ -106,7 +111,13 @@ pub fn pos_g_rate(profile: &Profile, dyn_: &VehicleDynamics, t: f64, pos_g: &Geo
 }
 
 /// The full kinematics at time `t` with O_g at `pos_g`, eq. (T.3)-(T.9).
-pub fn node(profile: &Profile, dyn_: &VehicleDynamics, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Node {
+pub fn node(
+    profile: &Profile,
+    dyn_: &VehicleDynamics,
+    mount: &Mounting,
+    t: f64,
+    pos_g: &Geodetic,
+) -> Node {
     let b = body(profile, dyn_, t);
     let (c_nm, v_m, w_nm_m) = (b.c_nm, b.v_m, b.w_nm_m);
     let dv_m = d_dt(|x| body(profile, dyn_, x).v_m, t);
@@ -166,7 +177,13 @@ pub fn node(profile: &Profile, dyn_: &VehicleDynamics, mount: &Mounting, t: f64,
 
 /// Velocity of the LDV centre O_m relative to e, in m axes, eq. (T.10):
 /// `v_Om_m = v_g_m + w_em_m x l_mg_m`.
-pub fn v_om_m(profile: &Profile, dyn_: &VehicleDynamics, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Vec3 {
+pub fn v_om_m(
+    profile: &Profile,
+    dyn_: &VehicleDynamics,
+    mount: &Mounting,
+    t: f64,
+    pos_g: &Geodetic,
+) -> Vec3 {
     let b = body(profile, dyn_, t);
     let w_en_m = b.c_nm.transpose() * earth::w_en_n(pos_g, &(b.c_nm * b.v_m));
     let w_em_m = b.w_nm_m + w_en_m;
@@ -174,7 +191,13 @@ pub fn v_om_m(profile: &Profile, dyn_: &VehicleDynamics, mount: &Mounting, t: f6
 }
 
 /// One RK4 step of O_g's geodetic position, eq. (T.2).
-pub fn rk4_step(profile: &Profile, dyn_: &VehicleDynamics, t: f64, h: f64, p: &Geodetic) -> Geodetic {
+pub fn rk4_step(
+    profile: &Profile,
+    dyn_: &VehicleDynamics,
+    t: f64,
+    h: f64,
+    p: &Geodetic,
+) -> Geodetic {
     let x = p.as_vec();
     let f = |tt: f64, xx: &Vec3| pos_g_rate(profile, dyn_, tt, &Geodetic::from_vec(xx));
     let k1 = f(t, &x);

@@ -1,0 +1,225 @@
+//! `ldvnav calibrate`: online calibration of the LDV over a recorded drive.
+use crate::plots;
+use crate::run::{feed, progress};
+use anyhow::{Context, Result};
+use nav_core::calib::LdvModelKind;
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_core::navigator::{Navigator, NavigatorConfig, NavigatorState};
+use nav_core::{Geodetic, InsConfig, Phase};
+use nav_io::ImuFormat;
+use serde_json::json;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// IMU file (plain or .gz).
+    #[arg(long)]
+    pub imu: PathBuf,
+    /// LDV file `t,v` (plain or .gz).
+    #[arg(long)]
+    pub ldv: PathBuf,
+    /// Latitude of the static start, deg.
+    #[arg(long, allow_negative_numbers = true)]
+    pub lat: f64,
+    /// Longitude, deg.
+    #[arg(long, allow_negative_numbers = true)]
+    pub lon: f64,
+    /// Ellipsoidal height, m.
+    #[arg(long, allow_negative_numbers = true)]
+    pub h: f64,
+    /// Length of the static start, s.
+    #[arg(long, default_value_t = 900.0)]
+    pub static_s: f64,
+    /// carrier-centre (the paper's model) | traditional (ref. [13], 21 states).
+    #[arg(long, default_value = "carrier-centre")]
+    pub model: LdvModelKind,
+    /// IMU file layout: csv | kfgins.
+    #[arg(long, default_value = "csv")]
+    pub imu_format: ImuFormat,
+    /// Estimate the tyre-slip coefficient (24th state).
+    #[arg(long)]
+    pub slip_state: bool,
+    /// Use the paper's small-angle misalignment I - [phi x] instead of the exact rotation.
+    #[arg(long)]
+    pub small_angle: bool,
+    /// Lateral NHC noise, m/s.
+    #[arg(long, default_value_t = 0.02)]
+    pub nhc_sigma_lat: f64,
+    /// Vertical NHC noise, m/s.
+    #[arg(long, default_value_t = 0.02)]
+    pub nhc_sigma_up: f64,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Navigator configuration from the arguments.
+pub fn config(a: &Args) -> NavigatorConfig {
+    let mut ins = InsConfig::new(Geodetic::from_deg(a.lat, a.lon, a.h));
+    ins.static_s = a.static_s;
+    ins.coarse_s = (a.static_s / 15.0).clamp(1.0, 60.0);
+    let mut ldv = LdvFilterConfig::default();
+    ldv.meas.model = a.model;
+    ldv.meas.slip_state = a.slip_state && a.model == LdvModelKind::CarrierCentre;
+    ldv.meas.exact_rotation = !a.small_angle;
+    ldv.nhc_sigma_lat_mps = a.nhc_sigma_lat;
+    ldv.nhc_sigma_up_mps = a.nhc_sigma_up;
+    NavigatorConfig { ins, ldv }
+}
+
+/// The calibration.json document (docs/formats.md section 6).
+pub fn calibration_json(
+    st: &NavigatorState,
+    model: LdvModelKind,
+    slip_state: bool,
+) -> serde_json::Value {
+    let c = &st.cal;
+    let s = &st.cal_sigma;
+    let k = &st.converged;
+    let deg = f64::to_degrees;
+    let cov: Vec<Vec<f64>> = (0..8)
+        .map(|i| (0..8).map(|j| st.cal_cov[(i, j)]).collect())
+        .collect();
+    let mut v = json!({
+        "model": model.name(),
+        "dk": c.dk,
+        "phi_x_deg": deg(c.phi_x),
+        "phi_z_deg": deg(c.phi_z),
+        "l_bg_m": [c.l_bg_m[0], c.l_bg_m[1], c.l_bg_m[2]],
+        "l_mg_m": [c.l_mg_x, c.l_mg_z],
+        "sigma": {
+            "dk": s[2], "phi_x_deg": deg(s[0]), "phi_z_deg": deg(s[1]),
+            "l_bg_m": [s[3], s[4], s[5]], "l_mg_m": [s[6], s[7]],
+        },
+        "converged": {
+            "dk": k[2], "phi_x_deg": k[0], "phi_z_deg": k[1],
+            "l_bg_m": [k[3], k[4], k[5]], "l_mg_m": [k[6], k[7]],
+        },
+        "updates": st.counters.updates,
+        "rejected": st.counters.rejected,
+        "covariance": cov,
+    });
+    if slip_state {
+        v["slip_deg_per_mps2"] = json!(deg(c.slip));
+        v["sigma"]["slip_deg_per_mps2"] = json!(deg(st.slip_sigma));
+    }
+    v
+}
+
+pub fn run(a: &Args) -> Result<()> {
+    let t0 = Instant::now();
+    let imu = nav_io::read_imu(&a.imu, a.imu_format)?;
+    let ldv = nav_io::read_ldv_csv(&a.ldv)?;
+    let t_read = t0.elapsed().as_secs_f64();
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let cfg = config(a);
+    let mut nav = Navigator::new(cfg).context("configuration")?;
+    let hist_path = a.out.join("calibration_history.csv");
+    let mut hist = std::io::BufWriter::new(
+        std::fs::File::create(&hist_path)
+            .with_context(|| format!("creating {}", hist_path.display()))?,
+    );
+    writeln!(hist, "t,phi_x_deg,phi_z_deg,dk,l_bg_x,l_bg_y,l_bg_z,l_mg_x,l_mg_z,sd_phi_x_deg,sd_phi_z_deg,sd_dk,sd_l_bg_x,sd_l_bg_y,sd_l_bg_z,sd_l_mg_x,sd_l_mg_z,slip_deg_per_mps2,sd_slip_deg_per_mps2")?;
+    let mut series: Vec<[f64; 17]> = Vec::with_capacity(ldv.len() / 10 + 1);
+    let mut io_err = None;
+    let t1 = Instant::now();
+    let pb = progress(imu.len(), "calibrate");
+    let errs = feed(&mut nav, &imu, &ldv, &pb, |l, st| {
+        let e = st.cal.as_array();
+        let s = st.cal_sigma;
+        let conv = |i: usize, x: f64| if i < 2 { x.to_degrees() } else { x };
+        let mut row = [0.0; 17];
+        row[0] = l.t_s;
+        for i in 0..8 {
+            row[1 + i] = conv(i, e[i]);
+            row[9 + i] = conv(i, s[i]);
+        }
+        let mut line = String::with_capacity(256);
+        for x in row {
+            line.push_str(&format!("{x:.9e},"));
+        }
+        line.push_str(&format!(
+            "{:.9e},{:.9e}",
+            st.cal.slip.to_degrees(),
+            st.slip_sigma.to_degrees()
+        ));
+        if let Err(e) = writeln!(hist, "{line}") {
+            io_err.get_or_insert(e);
+        }
+        if series.last().is_none_or(|r| l.t_s - r[0] >= 0.1) {
+            series.push(row);
+        }
+    });
+    let t_filter = t1.elapsed().as_secs_f64();
+    if let Some(e) = io_err {
+        return Err(e).with_context(|| format!("writing {}", hist_path.display()));
+    }
+    hist.flush()?;
+    let st = nav.state();
+    anyhow::ensure!(
+        st.phase == Phase::Navigating,
+        "the recording ended before the {} s static alignment finished",
+        a.static_s
+    );
+    let doc = calibration_json(&st, a.model, cfg.ldv.meas.slip_state);
+    let json_path = a.out.join("calibration.json");
+    std::fs::write(&json_path, serde_json::to_string_pretty(&doc)? + "\n")
+        .with_context(|| format!("writing {}", json_path.display()))?;
+    let png = a.out.join("calibration.png");
+    plots::convergence(&png, &series).with_context(|| format!("plotting {}", png.display()))?;
+
+    let duration = imu.last().map_or(0.0, |s| s.t_s) - imu.first().map_or(0.0, |s| s.t_s);
+    println!("calibration ({}), {} LDV updates, {} gated, {} zero-velocity updates, {} IMU / {} LDV samples rejected", a.model.name(), st.counters.updates, st.counters.rejected, st.counters.zupts, errs.imu, errs.ldv);
+    print_table(&st);
+    println!(
+        "wrote {}, {}, {}; read {:.1} s, filter {:.1} s ({:.0}x real time)",
+        json_path.display(),
+        hist_path.display(),
+        png.display(),
+        t_read,
+        t_filter,
+        duration / t_filter.max(1e-9)
+    );
+    Ok(())
+}
+
+/// The Table-1 style summary.
+pub fn print_table(st: &NavigatorState) {
+    let e = st.cal.as_array();
+    let s = st.cal_sigma;
+    let names = [
+        "phi_x (deg)",
+        "phi_z (deg)",
+        "dk",
+        "l_bg_x (m)",
+        "l_bg_y (m)",
+        "l_bg_z (m)",
+        "l_mg_x (m)",
+        "l_mg_z (m)",
+    ];
+    println!(
+        "  {:<12} {:>12} {:>11}  {}",
+        "parameter", "estimate", "1 sigma", "status"
+    );
+    for i in 0..8 {
+        let c = if i < 2 {
+            180.0 / std::f64::consts::PI
+        } else {
+            1.0
+        };
+        let status = if st.converged[i] {
+            "converged"
+        } else {
+            "unresolved (sigma above threshold)"
+        };
+        println!(
+            "  {:<12} {:>+12.6} {:>11.2e}  {}",
+            names[i],
+            e[i] * c,
+            s[i] * c,
+            status
+        );
+    }
+}
