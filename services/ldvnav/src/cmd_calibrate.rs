@@ -41,6 +41,9 @@ pub struct Args {
     /// Estimate the tyre-slip coefficient (24th state).
     #[arg(long)]
     pub slip_state: bool,
+    /// Estimate the suspension pitch compliance (25th state).
+    #[arg(long)]
+    pub pitch_state: bool,
     /// Use the paper's small-angle misalignment I - [phi x] instead of the exact rotation.
     #[arg(long)]
     pub small_angle: bool,
@@ -63,6 +66,7 @@ pub fn config(a: &Args) -> NavigatorConfig {
     let mut ldv = LdvFilterConfig::default();
     ldv.meas.model = a.model;
     ldv.meas.slip_state = a.slip_state && a.model == LdvModelKind::CarrierCentre;
+    ldv.meas.pitch_state = a.pitch_state && a.model == LdvModelKind::CarrierCentre;
     ldv.meas.exact_rotation = !a.small_angle;
     ldv.nhc_sigma_lat_mps = a.nhc_sigma_lat;
     ldv.nhc_sigma_up_mps = a.nhc_sigma_up;
@@ -74,6 +78,7 @@ pub fn calibration_json(
     st: &NavigatorState,
     model: LdvModelKind,
     slip_state: bool,
+    pitch_state: bool,
 ) -> serde_json::Value {
     let c = &st.cal;
     let s = &st.cal_sigma;
@@ -104,6 +109,10 @@ pub fn calibration_json(
     if slip_state {
         v["slip_deg_per_mps2"] = json!(deg(c.slip));
         v["sigma"]["slip_deg_per_mps2"] = json!(deg(st.slip_sigma));
+    }
+    if pitch_state {
+        v["pitch_compliance_deg_per_mps2"] = json!(deg(c.pitch_c));
+        v["sigma"]["pitch_compliance_deg_per_mps2"] = json!(deg(st.pitch_c_sigma));
     }
     v
 }
@@ -163,7 +172,12 @@ pub fn run(a: &Args) -> Result<()> {
         "the recording ended before the {} s static alignment finished",
         a.static_s
     );
-    let doc = calibration_json(&st, a.model, cfg.ldv.meas.slip_state);
+    let doc = calibration_json(
+        &st,
+        a.model,
+        cfg.ldv.meas.slip_state,
+        cfg.ldv.meas.pitch_state,
+    );
     let json_path = a.out.join("calibration.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&doc)? + "\n")
         .with_context(|| format!("writing {}", json_path.display()))?;
@@ -200,8 +214,8 @@ pub fn print_table(st: &NavigatorState) {
         "l_mg_z (m)",
     ];
     println!(
-        "  {:<12} {:>12} {:>11}  {}",
-        "parameter", "estimate", "1 sigma", "status"
+        "  {:<12} {:>12} {:>11}  status",
+        "parameter", "estimate", "1 sigma"
     );
     for i in 0..8 {
         let c = if i < 2 {

@@ -106,6 +106,8 @@ pub fn read_calibration(path: &Path) -> Result<(LdvCalibration, LdvModelKind)> {
             .and_then(Value::as_f64)
             .unwrap_or(0.0)
             .to_radians(),
+        // Suspension pitch changes only the vertical velocity; DR is horizontal.
+        pitch_c: 0.0,
     };
     if !cal.is_finite() {
         bail!("{}: non-finite calibration value", path.display());
@@ -151,6 +153,7 @@ pub fn run(a: &Args) -> Result<()> {
         model,
         exact_rotation: true,
         slip_state: cal.slip != 0.0,
+        pitch_state: false,
     };
     let mut drs: Vec<DeadReckoner> = DrVariant::ALL
         .iter()

@@ -42,6 +42,40 @@ fn bench(c: &mut Criterion) {
             black_box(p[(0, 0)])
         })
     });
+    // The whole navigator: alignment (60 s) then SINS + 23-state calibration
+    // filter with an LDV/NHC update at every LDV sample (100 Hz).
+    let rec60 = simulate(&drives::short_drive(60.0, 30.0), &SimConfig::paper(1));
+    let ldv60: Vec<nav_core::navigator::LdvSample> = rec60
+        .ldv
+        .iter()
+        .map(|l| nav_core::navigator::LdvSample {
+            t_s: l.t_s,
+            speed_mps: l.speed_mps,
+        })
+        .collect();
+    g.throughput(Throughput::Elements(rec60.imu.len() as u64));
+    g.bench_function("navigator_23_state", |b| {
+        b.iter(|| {
+            let mut ins = nav_core::InsConfig::new(rec60.config.start);
+            ins.static_s = 60.0;
+            ins.coarse_s = 4.0;
+            let mut nav =
+                nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
+                    ins,
+                    ldv: Default::default(),
+                })
+                .unwrap();
+            let mut j = 0;
+            for s in &rec60.imu {
+                let _ = nav.push_imu(black_box(s));
+                while j < ldv60.len() && ldv60[j].t_s <= s.t_s {
+                    let _ = nav.push_ldv(&ldv60[j]);
+                    j += 1;
+                }
+            }
+            black_box(nav.state().cal.dk)
+        })
+    });
     g.finish();
 }
 

@@ -176,7 +176,8 @@ impl LdvFilter {
         let Some(nis) = self.kf.nis(z, h, r) else {
             return (None, LdvOutcome::Gated { nis: f64::INFINITY });
         };
-        if !(nis <= self.cfg.gate_nis) {
+        // A NaN NIS fails the gate too.
+        if nis.is_nan() || nis > self.cfg.gate_nis {
             self.counters.rejected += 1;
             return (None, LdvOutcome::Gated { nis });
         }
@@ -244,9 +245,15 @@ impl LdvFilter {
         self.kf.p[(idx::PITCH_C, idx::PITCH_C)].max(0.0).sqrt()
     }
 
-    /// Converged flags (sigma below the configured threshold).
+    /// Whether calibration state `i` (0..8, [`idx::CAL`] order) is part of the model.
+    pub fn in_model(&self, i: usize) -> bool {
+        !(self.cfg.meas.model == LdvModelKind::Traditional && i >= 6)
+    }
+
+    /// Converged flags (sigma below the configured threshold; never for a
+    /// state the model does not have).
     pub fn converged8(&self) -> [bool; 8] {
         let s = self.sigma8();
-        std::array::from_fn(|i| s[i] < self.cfg.converged_sigma[i])
+        std::array::from_fn(|i| self.in_model(i) && s[i] < self.cfg.converged_sigma[i])
     }
 }

@@ -71,3 +71,55 @@ fn alignment_and_navigation_allocate_nothing() {
     assert_eq!(ins.phase(), Phase::Navigating);
     assert_eq!(n, 0, "{n} allocations in {} IMU epochs", rec.imu.len());
 }
+
+#[test]
+fn navigator_with_ldv_calibration_allocates_nothing() {
+    use nav_core::ldv_filter::LdvFilterConfig;
+    use nav_core::navigator::{LdvSample, Navigator, NavigatorConfig};
+    let prof = ProfileBuilder::new(0.3)
+        .stand(60.0)
+        .accelerate(10.0, 10.0)
+        .turn(10.0, 90.0)
+        .hill(10.0, 3.0)
+        .accelerate(10.0, -10.0)
+        .stand(5.0)
+        .build();
+    let mut sc = SimConfig::paper(3);
+    sc.ldv.t_offset_s = 0.0023; // exercise the wait queue and interpolation
+    let rec = simulate(&prof, &sc);
+    let mut ins = InsConfig::new(rec.config.start);
+    ins.static_s = 60.0;
+    ins.coarse_s = 10.0;
+    let mut ldv = LdvFilterConfig::default();
+    ldv.meas.slip_state = true;
+    ldv.meas.pitch_state = true;
+    let mut nav = Navigator::new(NavigatorConfig { ins, ldv }).unwrap();
+    let before = allocations();
+    let mut j = 0;
+    for s in &rec.imu {
+        // Arrival order: LDV readings before the IMU epoch that covers them.
+        while j < rec.ldv.len() && rec.ldv[j].t_s <= s.t_s + 0.005 {
+            let _ = nav.push_ldv(&LdvSample {
+                t_s: rec.ldv[j].t_s,
+                speed_mps: rec.ldv[j].speed_mps,
+            });
+            j += 1;
+        }
+        nav.push_imu(s).unwrap();
+        std::hint::black_box(nav.state());
+    }
+    let n = allocations() - before;
+    let st = nav.state();
+    assert!(
+        st.counters.updates > 1000,
+        "the LDV path must have run: {:?}",
+        st.counters
+    );
+    assert_eq!(
+        n,
+        0,
+        "{n} allocations over {} IMU epochs and {} LDV samples",
+        rec.imu.len(),
+        rec.ldv.len()
+    );
+}

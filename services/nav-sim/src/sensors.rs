@@ -42,6 +42,24 @@ impl ImuErrors {
     }
 }
 
+impl ImuErrors {
+    /// Navigation-grade noise with biases drawn per axis from N(0, spec^2)
+    /// (0.03 deg/h, 5e-5 g) with their own seed: for Monte-Carlo runs.
+    pub fn navigation_grade_random(seed: u64) -> Self {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, StandardNormal};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x4249_4153);
+        let mut g = || -> f64 { StandardNormal.sample(&mut rng) };
+        let eps = 0.03f64.to_radians() / 3600.0;
+        let nab = 5e-5 * G0;
+        Self {
+            gyro_bias_b: Vec3::new(g(), g(), g()) * eps,
+            accel_bias_b: Vec3::new(g(), g(), g()) * nab,
+            ..Self::navigation_grade()
+        }
+    }
+}
+
 /// 1D-LDV error model and timing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LdvModel {

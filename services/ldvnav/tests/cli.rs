@@ -1,0 +1,209 @@
+//! The offline tools as a user runs them: the real binary on files the
+//! simulator wrote in the documented formats.
+use std::path::Path;
+use std::process::Command;
+
+fn ldvnav(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ldvnav"))
+        .args(args)
+        .output()
+        .expect("run ldvnav");
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    (out.status.success(), text)
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+#[test]
+fn simulate_calibrate_deadreckon_on_gzip_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = d.join("rec");
+    let (ok, out) = ldvnav(&[
+        "simulate",
+        "--drive",
+        "short",
+        "--seed",
+        "3",
+        "--gz",
+        "--out",
+        rec.to_str().unwrap(),
+    ]);
+    assert!(ok, "{out}");
+    let f = |n: &str| rec.join(n).to_str().unwrap().to_string();
+    let cal = d.join("cal");
+    let (ok, out) = ldvnav(&[
+        "calibrate",
+        "--imu",
+        &f("imu.csv.gz"),
+        "--ldv",
+        &f("ldv.csv.gz"),
+        "--lat",
+        "28.2",
+        "--lon",
+        "112.9",
+        "--h",
+        "50",
+        "--static-s",
+        "60",
+        "--slip-state",
+        "--out",
+        cal.to_str().unwrap(),
+    ]);
+    assert!(ok, "{out}");
+    println!("{out}");
+    let c = json(&cal.join("calibration.json"));
+    let keys: Vec<&str> = c.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    assert_eq!(
+        keys,
+        [
+            "model",
+            "dk",
+            "phi_x_deg",
+            "phi_z_deg",
+            "l_bg_m",
+            "l_mg_m",
+            "sigma",
+            "converged",
+            "updates",
+            "rejected",
+            "covariance",
+            "slip_deg_per_mps2"
+        ]
+    );
+    for k in [
+        "dk",
+        "phi_x_deg",
+        "phi_z_deg",
+        "l_bg_m",
+        "l_mg_m",
+        "slip_deg_per_mps2",
+    ] {
+        assert!(c["sigma"].get(k).is_some(), "sigma.{k} missing");
+    }
+    assert_eq!(c["covariance"].as_array().unwrap().len(), 8);
+    assert!(c["covariance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|r| r.as_array().unwrap().len() == 8));
+    assert!(c["updates"].as_u64().unwrap() > 10_000);
+    // A 6-minute drive already pins the heading misalignment near truth.
+    assert!(
+        (c["phi_z_deg"].as_f64().unwrap() + 0.832).abs() < 0.02,
+        "{}",
+        c["phi_z_deg"]
+    );
+    let hist = std::fs::read_to_string(cal.join("calibration_history.csv")).unwrap();
+    assert!(hist.lines().count() > 10_000 && hist.starts_with("t,phi_x_deg"));
+    assert!(
+        std::fs::metadata(cal.join("calibration.png"))
+            .unwrap()
+            .len()
+            > 10_000
+    );
+
+    let dr = d.join("dr");
+    let (ok, out) = ldvnav(&[
+        "deadreckon",
+        "--imu",
+        &f("imu.csv.gz"),
+        "--ldv",
+        &f("ldv.csv.gz"),
+        "--calibration",
+        cal.join("calibration.json").to_str().unwrap(),
+        "--reference",
+        &f("reference.csv.gz"),
+        "--lat",
+        "28.2",
+        "--lon",
+        "112.9",
+        "--h",
+        "50",
+        "--static-s",
+        "60",
+        "--out",
+        dr.to_str().unwrap(),
+    ]);
+    assert!(ok, "{out}");
+    println!("{out}");
+    let r = json(&dr.join("deadreckon.json"));
+    assert!(r["distance_m"].as_f64().unwrap() > 1000.0);
+    for v in ["raw", "scale_misalignment", "full"] {
+        for k in ["rms_m", "max_m", "final_m", "pct_distance"] {
+            assert!(r["variants"][v][k].as_f64().is_some(), "{v}.{k}");
+        }
+    }
+    assert!(r["variants"]["full"]["rms_m"].as_f64() < r["variants"]["raw"]["rms_m"].as_f64());
+    assert!(std::fs::metadata(dr.join("deadreckon.png")).unwrap().len() > 10_000);
+}
+
+#[test]
+fn bad_inputs_get_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("imu.csv"),
+        "t,gx,gy,gz,ax,ay,az\n0.005,0,0,0,0,0,9.8\n0.010,0,0,0,0,0,oops\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("ldv.csv"), "t,v\n0.01,0\n").unwrap();
+    let (ok, out) = ldvnav(&[
+        "calibrate",
+        "--imu",
+        d.join("imu.csv").to_str().unwrap(),
+        "--ldv",
+        d.join("ldv.csv").to_str().unwrap(),
+        "--lat",
+        "28",
+        "--lon",
+        "112",
+        "--h",
+        "0",
+        "--out",
+        d.join("o").to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        out.contains("imu.csv:3") && out.contains("'az'") && out.contains("oops"),
+        "{out}"
+    );
+    std::fs::write(
+        d.join("cal.json"),
+        r#"{"model": "carrier-centre", "dk": 0.0}"#,
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("imu.csv"),
+        "0.005,0,0,0,0,0,9.8\n0.010,0,0,0,0,0,9.8\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("ref.csv"), "0,28,112,0\n").unwrap();
+    let (ok, out) = ldvnav(&[
+        "deadreckon",
+        "--imu",
+        d.join("imu.csv").to_str().unwrap(),
+        "--ldv",
+        d.join("ldv.csv").to_str().unwrap(),
+        "--calibration",
+        d.join("cal.json").to_str().unwrap(),
+        "--reference",
+        d.join("ref.csv").to_str().unwrap(),
+        "--lat",
+        "28",
+        "--lon",
+        "112",
+        "--h",
+        "0",
+        "--out",
+        d.join("o").to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        out.contains("cal.json") && out.contains("missing field 'l_bg_m'"),
+        "{out}"
+    );
+}

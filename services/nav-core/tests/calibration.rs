@@ -1,0 +1,184 @@
+//! The calibration against known truth on the simulator's 40-minute drives
+//! with the paper's parameter values (the calibration issue's "Show" list).
+mod common;
+use common::*;
+use nav_core::calib::LdvModelKind;
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_sim::{drives, simulate, LdvFaults, SimConfig, VehicleDynamics};
+
+fn all_pass(v: Vec<Vec<String>>) {
+    let bad: Vec<String> = v.into_iter().flatten().collect();
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn perfect_nhc_car_three_seeds_within_bounds() {
+    let prof = drives::paper_drive(30.0);
+    let out: Vec<Vec<String>> = std::thread::scope(|s| {
+        let h: Vec<_> = [1u64, 2, 3]
+            .iter()
+            .map(|&seed| {
+                let prof = &prof;
+                s.spawn(move || {
+                    let cfg = SimConfig::paper(seed);
+                    let rec = simulate(prof, &cfg);
+                    let st = run(&rec, 900.0, cc(false, false));
+                    judge(&format!("seed {seed}"), &st, &truth8(&cfg), 1.0)
+                })
+            })
+            .collect();
+        h.into_iter().map(|j| j.join().unwrap()).collect()
+    });
+    all_pass(out);
+}
+
+#[test]
+fn slip_biases_l_bg_y_unless_the_slip_state_is_on() {
+    let mut cfg = SimConfig::paper(1);
+    cfg.dynamics.slip_rad_per_mps2 = 0.2f64.to_radians();
+    let rec = simulate(&drives::paper_drive(30.0), &cfg);
+    let t = truth8(&cfg);
+    let (without, with) = std::thread::scope(|s| {
+        let a = s.spawn(|| run(&rec, 900.0, cc(false, false)));
+        let b = s.spawn(|| run(&rec, 900.0, cc(true, false)));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    let bias = without.cal.l_bg_m[1] - t[4];
+    println!(
+        "without slip state: l_bg_y off by {:+.1} mm ({:.0} sigma), {} gated",
+        bias * 1e3,
+        bias / without.cal_sigma[4],
+        without.counters.rejected
+    );
+    assert!(
+        bias.abs() > 0.1,
+        "slip should bias l_bg_y without the slip state, got {bias}"
+    );
+    println!(
+        "with slip state: slip {:.4} +/- {:.4} deg per m/s^2 (true 0.2)",
+        with.cal.slip.to_degrees(),
+        with.slip_sigma.to_degrees()
+    );
+    assert!((with.cal.slip - cfg.dynamics.slip_rad_per_mps2).abs() < 3.0 * with.slip_sigma);
+    all_pass(vec![judge("slip state on", &with, &t, 2.0)]);
+}
+
+#[test]
+fn realistic_car_with_slip_suspension_dropouts_outliers_and_offset_clock() {
+    let mut cfg = SimConfig::paper(4);
+    cfg.dynamics = VehicleDynamics {
+        slip_rad_per_mps2: 0.25f64.to_radians(),
+        pitch_rad_per_mps2: 0.3f64.to_radians(),
+        heave_amp_m: 0.004,
+        heave_freq_hz: 1.5,
+    };
+    cfg.ldv_faults = LdvFaults {
+        first_dropout_s: 950.0,
+        dropout_every_s: 120.0,
+        dropout_len_s: 3.0,
+        outlier_prob: 0.002,
+        outlier_mps: 0.5,
+    };
+    cfg.ldv.t_offset_s = 0.0023;
+    let rec = simulate(&drives::paper_drive(30.0), &cfg);
+    let st = run(&rec, 900.0, cc(true, true));
+    let moving = rec.ldv.iter().filter(|l| l.speed_mps > 0.5).count() as f64;
+    let gated = st.counters.rejected as f64;
+    println!(
+        "gated {gated} of {moving} moving samples ({:.2} %; outliers injected at 0.2 %)",
+        100.0 * gated / moving
+    );
+    // The gate takes the outliers, not the manoeuvres.
+    assert!(
+        gated > 0.0015 * moving && gated < 0.004 * moving,
+        "gated {gated} of {moving}"
+    );
+    assert!((st.cal.pitch_c - cfg.dynamics.pitch_rad_per_mps2).abs() < 3.0 * st.pitch_c_sigma);
+    all_pass(vec![judge("realistic car", &st, &truth8(&cfg), 2.0)]);
+}
+
+#[test]
+fn traditional_model_is_biased_on_the_same_drive() {
+    let cfg = SimConfig::paper(2);
+    let rec = simulate(&drives::paper_drive(30.0), &cfg);
+    let mut trad = LdvFilterConfig::default();
+    trad.meas.model = LdvModelKind::Traditional;
+    let (c, t) = std::thread::scope(|s| {
+        let a = s.spawn(|| run(&rec, 900.0, cc(false, false)));
+        let b = s.spawn(|| run(&rec, 900.0, trad));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    let truth = truth8(&cfg);
+    // The traditional model's lever arm is O_b -> O_m in m axes.
+    let l_mb = cfg.l_mg_m - cfg.l_bg_m;
+    println!(
+        "{:<14} {:>14} {:>14} {:>14}",
+        "", "carrier-centre", "traditional", "truth"
+    );
+    for i in 0..3 {
+        let k = if i < 2 {
+            180.0 / std::f64::consts::PI
+        } else {
+            1.0
+        };
+        println!(
+            "{:<14} {:>+14.6} {:>+14.6} {:>+14.6}",
+            NAMES[i],
+            c.cal.as_array()[i] * k,
+            t.cal.as_array()[i] * k,
+            truth[i] * k
+        );
+    }
+    for (i, n) in ["x", "y", "z"].iter().enumerate() {
+        println!(
+            "lever {n:<8} {:>+14.4} {:>+14.4} {:>+14.4} (traditional: O_b->O_m, sigma {:.1e})",
+            c.cal.l_bg_m[i],
+            t.cal.l_bg_m[i],
+            l_mb[i],
+            t.cal_sigma[3 + i]
+        );
+    }
+    // The carrier-centre model is right...
+    all_pass(vec![judge("carrier-centre", &c, &truth, 1.0)]);
+    // ...and the traditional one reports a precise, wrong forward lever arm:
+    // for a 1-D sensor the lateral NHC it assumes at O_m does not hold.
+    let err_y = t.cal.l_bg_m[1] - l_mb[1];
+    println!(
+        "traditional forward lever arm off by {err_y:+.3} m at {:.0} sigma",
+        err_y / t.cal_sigma[4]
+    );
+    assert!(err_y.abs() > 0.5 && err_y.abs() > 100.0 * t.cal_sigma[4]);
+    assert!(
+        !t.converged[6] && !t.converged[7],
+        "states outside the traditional model must not be reported converged"
+    );
+}
+
+#[test]
+fn straight_drive_leaves_lever_arms_unobserved() {
+    let cfg = SimConfig::paper(5);
+    let rec = simulate(&drives::straight_drive(900.0, 600.0, 30.0), &cfg);
+    let st = run(&rec, 900.0, cc(false, false));
+    let s0 = LdvFilterConfig::default().prior_sigma.lever;
+    #[allow(clippy::needless_range_loop)] // i indexes three parallel arrays
+    for i in 3..8 {
+        println!(
+            "{}: sigma {:.3} m (prior {s0} m)",
+            NAMES[i], st.cal_sigma[i]
+        );
+        assert!(
+            st.cal_sigma[i] > 0.9 * s0,
+            "{} sigma shrank to {} on a straight drive",
+            NAMES[i],
+            st.cal_sigma[i]
+        );
+        assert!(!st.converged[i]);
+    }
+    // Scale factor and pitch misalignment are still seen (speed, vertical NHC).
+    println!(
+        "dk sigma {:.2e}, phi_x sigma {:.2e} deg",
+        st.cal_sigma[2],
+        st.cal_sigma[0].to_degrees()
+    );
+    assert!(st.cal_sigma[2] < 1e-4);
+}
