@@ -182,3 +182,39 @@ fn straight_drive_leaves_lever_arms_unobserved() {
     );
     assert!(st.cal_sigma[2] < 1e-4);
 }
+
+#[test]
+fn covariance_stays_symmetric_positive_semidefinite() {
+    use nav_core::navigator::{Navigator, NavigatorConfig};
+    use nav_sim::replay::replay;
+    let mut cfg = SimConfig::paper(8);
+    cfg.dynamics.slip_rad_per_mps2 = 0.2f64.to_radians();
+    cfg.ldv.t_offset_s = 0.0037;
+    let rec = simulate(&drives::short_drive(60.0, -70.0), &cfg);
+    let mut ins = nav_core::InsConfig::new(cfg.start);
+    ins.static_s = 60.0;
+    ins.coarse_s = 4.0;
+    let mut nav = Navigator::new(NavigatorConfig {
+        ins,
+        ldv: cc(true, true),
+    })
+    .unwrap();
+    let mut checked = 0;
+    replay(&rec, &mut nav, |k, n| {
+        if k % 200 == 0 {
+            if let Some(p) = n.covariance() {
+                let asym = (p - p.transpose()).abs().max();
+                assert!(asym == 0.0, "P not symmetric at epoch {k}: {asym}");
+                let eig = p.symmetric_eigenvalues();
+                let min = eig.min();
+                // Allow round-off relative to the largest variance.
+                assert!(
+                    min > -1e-12 * eig.max(),
+                    "P not PSD at epoch {k}: min eigenvalue {min:e}"
+                );
+                checked += 1;
+            }
+        }
+    });
+    assert!(checked > 150, "only {checked} checks");
+}
