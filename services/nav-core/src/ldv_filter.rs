@@ -47,8 +47,10 @@ pub struct LdvFilterConfig {
 
 impl Default for LdvFilterConfig {
     fn default() -> Self {
-        let phi = (0.005f64 / 3.0).to_radians();
-        let lev = 0.005 / 3.0;
+        // Converged = 1 sigma below half the accuracy target (0.005 deg,
+        // 3e-5, 5 mm): 2 sigma inside it.
+        let phi = (0.005f64 / 2.0).to_radians();
+        let lev = 0.005 / 2.0;
         Self {
             meas: MeasOptions {
                 model: LdvModelKind::CarrierCentre,
@@ -66,7 +68,7 @@ impl Default for LdvFilterConfig {
             prior: LdvCalibration::default(),
             prior_sigma: CalibrationSigma::default(),
             noise: ImuNoise::navigation_grade(),
-            converged_sigma: [phi, phi, 1e-5, lev, lev, lev, lev, lev],
+            converged_sigma: [phi, phi, 1.5e-5, lev, lev, lev, lev, lev],
         }
     }
 }
