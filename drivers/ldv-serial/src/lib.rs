@@ -1,0 +1,9 @@
+//! # ldv-serial: the ldv-nav LDV driver's library
+//!
+//! The pure framer ([`proto`]) is what the driver process wraps; the
+//! protocol is specified in `docs/protocols/ldv-serial.md`.
+#![forbid(unsafe_code)]
+
+pub mod proto;
+
+pub use proto::{Decoded, Framer, FramerStats, LdvFrame};
