@@ -5,6 +5,7 @@
 //! `docs/protocols/imu-can.dbc`.
 #![forbid(unsafe_code)]
 
+pub mod candump;
 pub mod crc;
 pub mod proto;
 pub mod reassembly;

@@ -4,6 +4,7 @@
 //! protocol is specified in `docs/protocols/ldv-serial.md`.
 #![forbid(unsafe_code)]
 
+pub mod capture;
 pub mod proto;
 
 pub use proto::{Decoded, Framer, FramerStats, LdvFrame};

@@ -1,0 +1,179 @@
+//! Shared shell of the ldv-nav driver processes: the iceoryx2 node (with a
+//! configurable prefix so test runs cannot see each other), a publisher that
+//! numbers samples and wakes subscribers through an event service, and the
+//! CLOCK_MONOTONIC reception clock.
+#![forbid(unsafe_code)]
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::update_connections::UpdateConnections;
+use iceoryx2::prelude::*;
+use thiserror::Error;
+
+/// Errors of the IPC shell; each names what failed.
+#[derive(Debug, Error)]
+pub enum IpcError {
+    /// The node could not be created.
+    #[error("iceoryx2 node '{0}': {1}")]
+    Node(String, String),
+    /// A service could not be opened or created.
+    #[error("iceoryx2 service '{0}': {1}")]
+    Service(String, String),
+    /// A port could not be created.
+    #[error("iceoryx2 port on '{0}': {1}")]
+    Port(String, String),
+    /// Sending failed.
+    #[error("iceoryx2 send on '{0}': {1}")]
+    Send(String, String),
+    /// A configuration value is invalid.
+    #[error("invalid {field}: {reason}")]
+    Config { field: &'static str, reason: String },
+}
+
+/// Where the processes of one system meet.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct IpcSettings {
+    /// Node name of this process.
+    pub node_name: String,
+    /// iceoryx2 resource prefix (default `iox2_`); tests give every run its own.
+    pub prefix: String,
+}
+
+impl IpcSettings {
+    /// From the environment: `LDVNAV_IPC_PREFIX` overrides the prefix.
+    pub fn from_env(node_name: &str) -> Self {
+        Self {
+            node_name: node_name.into(),
+            prefix: std::env::var("LDVNAV_IPC_PREFIX").unwrap_or_else(|_| "iox2_".into()),
+        }
+    }
+}
+
+/// Create the node; stale resources of crashed nodes with the same prefix are cleaned first.
+pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
+    let mut config = Config::default();
+    config.global.prefix = FileName::new(s.prefix.as_bytes()).map_err(|e| IpcError::Config {
+        field: "ipc.prefix",
+        reason: format!("{e:?}"),
+    })?;
+    let name = NodeName::new(&s.node_name).map_err(|e| IpcError::Config {
+        field: "ipc.node_name",
+        reason: format!("{e:?}"),
+    })?;
+    let node = NodeBuilder::new()
+        .name(&name)
+        .config(&config)
+        .create::<ipc::Service>()
+        .map_err(|e| IpcError::Node(s.node_name.clone(), format!("{e:?}")))?;
+    // Dead-node cleanup: removes only resources whose owner process is gone.
+    let _ = node.try_cleanup_dead_nodes();
+    Ok(node)
+}
+
+/// A typed publisher that wakes subscribers through `<service>/event`.
+pub struct EventPublisher<T: std::fmt::Debug + ZeroCopySend + 'static> {
+    name: String,
+    publisher: Publisher<ipc::Service, T, ()>,
+    notifier: Notifier<ipc::Service>,
+    /// Next sequence number.
+    pub next_seq: u64,
+}
+
+/// Buffer of every subscriber, samples: 2 s of 200 Hz data.
+pub const SUBSCRIBER_BUFFER: usize = 400;
+
+impl<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> EventPublisher<T> {
+    /// Open or create `service` and `service` + `/event`.
+    pub fn new(node: &Node<ipc::Service>, service: &str, event: &str) -> Result<Self, IpcError> {
+        let sn = |n: &str| {
+            ServiceName::new(n).map_err(|e| IpcError::Config {
+                field: "service name",
+                reason: format!("{n}: {e:?}"),
+            })
+        };
+        let ps = node
+            .service_builder(&sn(service)?)
+            .publish_subscribe::<T>()
+            .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+            .history_size(0)
+            .max_subscribers(16)
+            .max_publishers(2)
+            .enable_safe_overflow(true)
+            .open_or_create()
+            .map_err(|e| IpcError::Service(service.into(), format!("{e:?}")))?;
+        let publisher = ps
+            .publisher_builder()
+            .create()
+            .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))?;
+        let ev = node
+            .service_builder(&sn(event)?)
+            .event()
+            .open_or_create()
+            .map_err(|e| IpcError::Service(event.into(), format!("{e:?}")))?;
+        let notifier = ev
+            .notifier_builder()
+            .create()
+            .map_err(|e| IpcError::Port(event.into(), format!("{e:?}")))?;
+        Ok(Self {
+            name: service.into(),
+            publisher,
+            notifier,
+            next_seq: 0,
+        })
+    }
+
+    /// Publish one sample by zero-copy loan and wake the subscribers.
+    /// `fill` gets the sequence number to put in the message.
+    pub fn publish(&mut self, fill: impl FnOnce(u64) -> T) -> Result<(), IpcError> {
+        let msg = fill(self.next_seq);
+        let sample = self
+            .publisher
+            .loan_uninit()
+            .map_err(|e| IpcError::Send(self.name.clone(), format!("{e:?}")))?;
+        sample
+            .write_payload(msg)
+            .send()
+            .map_err(|e| IpcError::Send(self.name.clone(), format!("{e:?}")))?;
+        self.next_seq += 1;
+        let _ = self.notifier.notify();
+        Ok(())
+    }
+
+    /// Let late subscribers connect (call on a timer).
+    pub fn update_connections(&self) {
+        let _ = self.publisher.update_connections();
+    }
+}
+
+/// CLOCK_MONOTONIC now, ns.
+pub fn monotonic_ns() -> u64 {
+    match nix::time::clock_gettime(nix::time::ClockId::CLOCK_MONOTONIC) {
+        Ok(t) => (t.tv_sec() as u64) * 1_000_000_000 + t.tv_nsec() as u64,
+        Err(_) => 0,
+    }
+}
+
+/// A subscriber of `service` with the publishers' QoS (the service must be
+/// opened with compatible settings).
+pub fn subscriber<T: std::fmt::Debug + ZeroCopySend + Copy + 'static>(
+    node: &Node<ipc::Service>,
+    service: &str,
+) -> Result<iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>, IpcError> {
+    let name = ServiceName::new(service).map_err(|e| IpcError::Config {
+        field: "service name",
+        reason: format!("{service}: {e:?}"),
+    })?;
+    let ps = node
+        .service_builder(&name)
+        .publish_subscribe::<T>()
+        .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+        .history_size(0)
+        .max_subscribers(16)
+        .max_publishers(2)
+        .enable_safe_overflow(true)
+        .open_or_create()
+        .map_err(|e| IpcError::Service(service.into(), format!("{e:?}")))?;
+    ps.subscriber_builder()
+        .buffer_size(SUBSCRIBER_BUFFER)
+        .create()
+        .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))
+}

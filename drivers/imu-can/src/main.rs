@@ -1,0 +1,378 @@
+//! `imu-can-driver`: reads the IMU from SocketCAN (or replays a candump log),
+//! decodes the ldv-nav IMU protocol and publishes `ImuSample`s over iceoryx2.
+//! A thin shell around the pure [`imu_can::Reassembler`].
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};
+use imu_can::candump::{FrameKind, LogReader, RxFrame};
+use imu_can::{CanIds, ImuRecord, Reassembler};
+use ldvnav_types::{driver_kind, imu_flags, service, DriverStatus, ImuSample, SCHEMA_VERSION};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(name = "imu-can-driver", version, about = "ldv-nav IMU CAN driver")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Read and publish (live from --iface, or --replay a candump log).
+    Run(RunArgs),
+    /// Turn an IMU CSV (docs/formats.md) into a candump log of the protocol.
+    Encode(EncodeArgs),
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// TOML configuration (see docs/protocols/imu-can.md); flags override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// SocketCAN interface, e.g. can0.
+    #[arg(long)]
+    iface: Option<String>,
+    /// candump log to replay instead of a live interface.
+    #[arg(long)]
+    replay: Option<PathBuf>,
+    /// Replay pace: multiple of the recorded pace (0 = as fast as possible).
+    #[arg(long)]
+    speed: Option<f64>,
+}
+
+#[derive(clap::Args)]
+struct EncodeArgs {
+    /// IMU CSV input (plain or .gz).
+    #[arg(long)]
+    imu: PathBuf,
+    /// candump log output.
+    #[arg(long)]
+    out: PathBuf,
+    /// One CAN FD frame per sample instead of five classic frames.
+    #[arg(long)]
+    fd: bool,
+    /// Interface name written in the log.
+    #[arg(long, default_value = "can0")]
+    iface: String,
+    /// Wall-clock time of t = 0 in the log, s.
+    #[arg(long, default_value_t = 1_700_000_000)]
+    t0_s: u64,
+}
+
+/// The driver's TOML configuration.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Config {
+    /// SocketCAN interface.
+    iface: Option<String>,
+    /// First classic identifier.
+    #[serde(default = "default_base")]
+    classic_base_id: u32,
+    /// CAN FD identifier.
+    #[serde(default = "default_fd")]
+    fd_id: u32,
+    /// Nominal sample rate, Hz.
+    #[serde(default = "default_rate")]
+    sample_rate_hz: f64,
+    /// Replay pace.
+    #[serde(default = "default_speed")]
+    replay_speed: f64,
+}
+
+fn default_base() -> u32 {
+    0x100
+}
+fn default_fd() -> u32 {
+    0x110
+}
+fn default_rate() -> f64 {
+    200.0
+}
+fn default_speed() -> f64 {
+    1.0
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            iface: None,
+            classic_base_id: default_base(),
+            fd_id: default_fd(),
+            sample_rate_hz: default_rate(),
+            replay_speed: default_speed(),
+        }
+    }
+}
+
+fn load_config(path: &Option<PathBuf>) -> Result<Config> {
+    let Some(p) = path else {
+        return Ok(Config::default());
+    };
+    let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+    let c: Config =
+        toml::from_str(&text).with_context(|| format!("{}: invalid configuration", p.display()))?;
+    if !(c.sample_rate_hz.is_finite() && c.sample_rate_hz > 0.0) {
+        bail!("{}: sample_rate_hz must be > 0", p.display());
+    }
+    if c.classic_base_id > 0x1FFF_FFFF || c.fd_id > 0x1FFF_FFFF {
+        bail!(
+            "{}: classic_base_id / fd_id must be CAN identifiers (< 2^29)",
+            p.display()
+        );
+    }
+    Ok(c)
+}
+
+fn encode(a: &EncodeArgs) -> Result<()> {
+    let imu = nav_io::read_imu(&a.imu, nav_io::ImuFormat::Csv)?;
+    let f =
+        std::fs::File::create(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    let ids = CanIds::default();
+    for (k, s) in imu.iter().enumerate() {
+        let t_us = a.t0_s * 1_000_000 + (s.t_s * 1e6).round() as u64;
+        let d = |v: &nav_core::Vec3| [v[0], v[1], v[2]];
+        let rec = ImuRecord::from_si(
+            k as u16,
+            (s.t_s * 1e6).round() as u64 as u32,
+            0,
+            d(&s.d_theta_b),
+            d(&s.d_v_b),
+        );
+        if a.fd {
+            imu_can::candump::write_line(&mut w, t_us, &a.iface, ids.fd, &rec.to_fd(), true)?;
+        } else {
+            for (i, fr) in rec.to_classic().iter().enumerate() {
+                imu_can::candump::write_line(
+                    &mut w,
+                    t_us + 20 * i as u64,
+                    &a.iface,
+                    ids.classic_base + i as u32,
+                    fr,
+                    false,
+                )?;
+            }
+        }
+    }
+    use std::io::Write;
+    w.flush()?;
+    println!("encoded {} samples into {}", imu.len(), a.out.display());
+    Ok(())
+}
+
+/// Publishing state shared by the live and replay loops.
+struct Shell {
+    reasm: Reassembler,
+    imu: EventPublisher<ImuSample>,
+    status: EventPublisher<DriverStatus>,
+    dt_s: f64,
+    device_epoch_us: u64,
+    last_device_us: Option<u32>,
+    link_errors: u64,
+    last_status: Instant,
+}
+
+impl Shell {
+    fn frame(&mut self, f: &RxFrame) -> Result<()> {
+        match f.kind {
+            FrameKind::Error => {
+                self.link_errors += 1;
+                tracing::warn!(id = f.id, "CAN error frame");
+                return Ok(());
+            }
+            FrameKind::Remote => return Ok(()),
+            FrameKind::Data | FrameKind::Fd => {}
+        }
+        let Some(d) = self.reasm.push(f.id, f.bytes()) else {
+            return Ok(());
+        };
+        // Unwrap the 32-bit device clock.
+        if let Some(last) = self.last_device_us {
+            if d.rec.device_t_us < last {
+                self.device_epoch_us += 1 << 32;
+            }
+        }
+        self.last_device_us = Some(d.rec.device_t_us);
+        let mut flags = imu_flags::VALID;
+        if d.after_gap {
+            flags |= imu_flags::AFTER_GAP;
+        }
+        if d.rec.status & imu_can::proto::status::SENSOR_FAULT != 0 {
+            flags |= imu_flags::DEVICE_FAULT;
+        }
+        let (dt_s, dev_us) = (
+            self.dt_s,
+            self.device_epoch_us + u64::from(d.rec.device_t_us),
+        );
+        self.imu.publish(|seq| ImuSample {
+            schema: SCHEMA_VERSION,
+            flags,
+            seq,
+            t_ns: monotonic_ns(),
+            device_t_us: dev_us,
+            device_counter: u32::from(d.rec.counter),
+            reserved: 0,
+            dt_s,
+            d_theta_rad: d.rec.d_theta_rad(),
+            d_v_mps: d.rec.d_v_mps(),
+        })?;
+        Ok(())
+    }
+
+    fn maybe_status(&mut self, link_up: bool, force: bool) -> Result<()> {
+        if !force && self.last_status.elapsed() < Duration::from_secs(1) {
+            return Ok(());
+        }
+        self.last_status = Instant::now();
+        self.imu.update_connections();
+        let s = self.reasm.stats;
+        let published = self.imu.next_seq;
+        let link_errors = self.link_errors;
+        self.status.publish(|seq| DriverStatus {
+            schema: SCHEMA_VERSION,
+            driver: driver_kind::IMU_CAN,
+            seq,
+            t_ns: monotonic_ns(),
+            published,
+            received: s.frames,
+            crc_errors: s.crc_errors,
+            malformed: s.malformed + s.incomplete + s.foreign,
+            resyncs: s.incomplete,
+            counter_gaps: s.counter_gaps,
+            duplicates: s.duplicates,
+            link_errors,
+            link_up: u32::from(link_up),
+            reserved: 0,
+        })?;
+        Ok(())
+    }
+}
+
+fn run(a: &RunArgs) -> Result<()> {
+    let mut cfg = load_config(&a.config)?;
+    if let Some(i) = &a.iface {
+        cfg.iface = Some(i.clone());
+    }
+    if let Some(s) = a.speed {
+        cfg.replay_speed = s;
+    }
+    let node = node(&IpcSettings::from_env("imu-can-driver"))?;
+    let mut sh = Shell {
+        reasm: Reassembler::new(CanIds {
+            classic_base: cfg.classic_base_id,
+            fd: cfg.fd_id,
+        }),
+        imu: EventPublisher::new(&node, service::IMU, service::IMU_EVENT)?,
+        status: EventPublisher::new(&node, service::DRIVER_STATUS, "ldvnav/driver-status/event")?,
+        dt_s: 1.0 / cfg.sample_rate_hz,
+        device_epoch_us: 0,
+        last_device_us: None,
+        link_errors: 0,
+        last_status: Instant::now(),
+    };
+    if let Some(path) = &a.replay {
+        let rd = LogReader::open(path).with_context(|| format!("opening {}", path.display()))?;
+        let start = Instant::now();
+        let mut t0: Option<u64> = None;
+        for (n, r) in rd.enumerate() {
+            let f = match r {
+                Ok(f) => f,
+                Err((line, e)) => {
+                    tracing::warn!("{}:{line}: skipped: {e}", path.display());
+                    sh.reasm.stats.malformed += 1;
+                    continue;
+                }
+            };
+            let t0 = *t0.get_or_insert(f.t_us);
+            if cfg.replay_speed > 0.0 {
+                let due = Duration::from_secs_f64(
+                    (f.t_us.saturating_sub(t0)) as f64 * 1e-6 / cfg.replay_speed,
+                );
+                let now = start.elapsed();
+                if due > now && node.wait(due - now).is_err() {
+                    break; // SIGTERM / SIGINT
+                }
+            } else if n.is_multiple_of(1024) && node.wait(Duration::ZERO).is_err() {
+                break;
+            }
+            sh.frame(&f)?;
+            sh.maybe_status(true, false)?;
+        }
+        sh.maybe_status(false, true)?;
+        let s = sh.reasm.stats;
+        tracing::info!(?s, published = sh.imu.next_seq, "replay finished");
+        println!(
+            "published {} samples ({} frames, {} CRC errors, {} incomplete, {} gaps)",
+            sh.imu.next_seq, s.frames, s.crc_errors, s.incomplete, s.counter_gaps
+        );
+        return Ok(());
+    }
+    let Some(iface) = cfg.iface.clone() else {
+        bail!("no source: give --iface IFACE (or iface in the config) or --replay FILE")
+    };
+    live(&node, &iface, &mut sh)
+}
+
+/// Live SocketCAN loop: FD-capable socket with a read timeout; error frames
+/// counted; an interface that goes down is reopened every second.
+fn live(
+    node: &iceoryx2::prelude::Node<iceoryx2::prelude::ipc::Service>,
+    iface: &str,
+    sh: &mut Shell,
+) -> Result<()> {
+    use socketcan::{CanFdSocket, Socket, SocketOptions};
+    'reopen: loop {
+        let sock = match CanFdSocket::open(iface) {
+            Ok(s) => s,
+            Err(e) => {
+                tracing::error!("{iface}: cannot open: {e}");
+                sh.maybe_status(false, true)?;
+                if node.wait(Duration::from_secs(1)).is_err() {
+                    return Ok(());
+                }
+                continue;
+            }
+        };
+        sock.set_read_timeout(Duration::from_millis(100))
+            .with_context(|| format!("{iface}: read timeout"))?;
+        let _ = sock.set_error_filter_accept_all();
+        loop {
+            if node.wait(Duration::ZERO).is_err() {
+                return Ok(());
+            }
+            match sock.read_frame() {
+                Ok(fr) => {
+                    let t_us = monotonic_ns() / 1000;
+                    let any: socketcan::CanAnyFrame = fr;
+                    sh.frame(&RxFrame::from_any(t_us, &any))?;
+                }
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock
+                            | std::io::ErrorKind::TimedOut
+                            | std::io::ErrorKind::Interrupted
+                    ) => {}
+                Err(e) => {
+                    sh.link_errors += 1;
+                    tracing::error!("{iface}: read failed ({e}); reopening");
+                    sh.maybe_status(false, true)?;
+                    continue 'reopen;
+                }
+            }
+            sh.maybe_status(true, false)?;
+        }
+    }
+}
+
+fn main() -> Result<()> {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .init();
+    match Cli::parse().cmd {
+        Cmd::Run(a) => run(&a),
+        Cmd::Encode(a) => encode(&a),
+    }
+}

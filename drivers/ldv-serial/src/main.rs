@@ -1,0 +1,340 @@
+//! `ldv-serial-driver`: reads the 1D-LDV from a serial port (or replays a
+//! capture), frames the ldv-nav LDV protocol and publishes `LdvSample`s
+//! over iceoryx2. A thin shell around the pure [`ldv_serial::Framer`].
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};
+use ldv_serial::capture::{CaptureReader, CaptureWriter};
+use ldv_serial::proto::status;
+use ldv_serial::{Framer, LdvFrame};
+use ldvnav_types::{driver_kind, ldv_flags, service, DriverStatus, LdvSample, SCHEMA_VERSION};
+use std::io::Read;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "ldv-serial-driver",
+    version,
+    about = "ldv-nav 1D-LDV serial driver"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Read and publish (live from --port, or --replay a capture).
+    Run(RunArgs),
+    /// Turn an LDV CSV (docs/formats.md) into a serial capture of the protocol.
+    Encode(EncodeArgs),
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// TOML configuration; flags override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Serial device, e.g. /dev/ttyUSB0.
+    #[arg(long)]
+    port: Option<String>,
+    /// Baud rate (8N1, no flow control).
+    #[arg(long)]
+    baud: Option<u32>,
+    /// Capture file to replay instead of a live port.
+    #[arg(long)]
+    replay: Option<PathBuf>,
+    /// Replay pace: multiple of the recorded pace (0 = as fast as possible).
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Also record the raw bytes of a live port to this capture file.
+    #[arg(long)]
+    record: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct EncodeArgs {
+    /// LDV CSV input `t,v`.
+    #[arg(long)]
+    ldv: PathBuf,
+    /// Capture output.
+    #[arg(long)]
+    out: PathBuf,
+    /// Baud rate the capture pretends (sets the byte timing).
+    #[arg(long, default_value_t = 460_800)]
+    baud: u32,
+}
+
+/// TOML configuration.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Config {
+    port: Option<String>,
+    #[serde(default = "default_baud")]
+    baud: u32,
+    #[serde(default = "default_speed")]
+    replay_speed: f64,
+}
+
+fn default_baud() -> u32 {
+    460_800
+}
+fn default_speed() -> f64 {
+    1.0
+}
+
+fn load_config(path: &Option<PathBuf>) -> Result<Config> {
+    let Some(p) = path else {
+        return Ok(Config {
+            port: None,
+            baud: default_baud(),
+            replay_speed: default_speed(),
+        });
+    };
+    let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+    let c: Config =
+        toml::from_str(&text).with_context(|| format!("{}: invalid configuration", p.display()))?;
+    if c.baud < 9600 {
+        bail!(
+            "{}: baud must be at least 9600 (100 frames/s of 17 bytes)",
+            p.display()
+        );
+    }
+    Ok(c)
+}
+
+fn encode(a: &EncodeArgs) -> Result<()> {
+    let rows = nav_io::read_ldv_csv(&a.ldv)?;
+    let f =
+        std::fs::File::create(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let mut w = CaptureWriter::new(std::io::BufWriter::new(f))?;
+    // A frame arrives complete after its 17 bytes x 10 bits on the wire.
+    let wire_ns = (17.0 * 10.0 / f64::from(a.baud) * 1e9) as u64;
+    for (k, r) in rows.iter().enumerate() {
+        let st = if r.speed_mps.abs() > 0.0 {
+            status::VALID
+        } else {
+            status::VALID | status::LOW_SIGNAL
+        };
+        let fr = LdvFrame::from_si(
+            k as u16,
+            r.speed_mps,
+            (r.t_s * 1e6).round() as u64 as u32,
+            st,
+        );
+        w.chunk((r.t_s * 1e9).round() as u64 + wire_ns, &fr.to_bytes())?;
+    }
+    w.finish()?;
+    println!("encoded {} frames into {}", rows.len(), a.out.display());
+    Ok(())
+}
+
+struct Shell {
+    framer: Framer,
+    ldv: EventPublisher<LdvSample>,
+    status: EventPublisher<DriverStatus>,
+    epoch_us: u64,
+    last_dev: Option<u32>,
+    link_errors: u64,
+    last_status: Instant,
+}
+
+impl Shell {
+    fn bytes(&mut self, data: &[u8]) -> Result<()> {
+        for &b in data {
+            let Some(d) = self.framer.push(b) else {
+                continue;
+            };
+            if let Some(last) = self.last_dev {
+                if d.frame.device_t_us < last {
+                    self.epoch_us += 1 << 32;
+                }
+            }
+            self.last_dev = Some(d.frame.device_t_us);
+            let mut flags = 0;
+            if d.frame.status & status::VALID != 0 {
+                flags |= ldv_flags::VALID;
+            }
+            if d.frame.status & status::LOW_SIGNAL != 0 {
+                flags |= ldv_flags::LOW_SIGNAL;
+            }
+            if d.after_gap {
+                flags |= ldv_flags::AFTER_GAP;
+            }
+            let dev = self.epoch_us + u64::from(d.frame.device_t_us);
+            self.ldv.publish(|seq| LdvSample {
+                schema: SCHEMA_VERSION,
+                flags,
+                seq,
+                t_ns: monotonic_ns(),
+                device_t_us: dev,
+                device_counter: u32::from(d.frame.counter),
+                device_status: u32::from(d.frame.status),
+                speed_mps: d.frame.speed_mps(),
+            })?;
+        }
+        Ok(())
+    }
+
+    fn maybe_status(&mut self, link_up: bool, force: bool) -> Result<()> {
+        if !force && self.last_status.elapsed() < Duration::from_secs(1) {
+            return Ok(());
+        }
+        self.last_status = Instant::now();
+        self.ldv.update_connections();
+        let s = self.framer.stats;
+        let (published, link_errors) = (self.ldv.next_seq, self.link_errors);
+        self.status.publish(|seq| DriverStatus {
+            schema: SCHEMA_VERSION,
+            driver: driver_kind::LDV_SERIAL,
+            seq,
+            t_ns: monotonic_ns(),
+            published,
+            received: s.bytes,
+            crc_errors: s.crc_errors,
+            malformed: s.garbage_bytes,
+            resyncs: s.resyncs,
+            counter_gaps: s.counter_gaps,
+            duplicates: s.duplicates,
+            link_errors,
+            link_up: u32::from(link_up),
+            reserved: 0,
+        })?;
+        Ok(())
+    }
+}
+
+fn run(a: &RunArgs) -> Result<()> {
+    let mut cfg = load_config(&a.config)?;
+    if let Some(p) = &a.port {
+        cfg.port = Some(p.clone());
+    }
+    if let Some(b) = a.baud {
+        cfg.baud = b;
+    }
+    if let Some(s) = a.speed {
+        cfg.replay_speed = s;
+    }
+    let node = node(&IpcSettings::from_env("ldv-serial-driver"))?;
+    let mut sh = Shell {
+        framer: Framer::new(),
+        ldv: EventPublisher::new(&node, service::LDV, service::LDV_EVENT)?,
+        status: EventPublisher::new(&node, service::DRIVER_STATUS, "ldvnav/driver-status/event")?,
+        epoch_us: 0,
+        last_dev: None,
+        link_errors: 0,
+        last_status: Instant::now(),
+    };
+    if let Some(path) = &a.replay {
+        let f = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
+        let mut rd = CaptureReader::new(std::io::BufReader::new(f))
+            .with_context(|| path.display().to_string())?;
+        let start = Instant::now();
+        let mut t0: Option<u64> = None;
+        let mut n = 0u64;
+        while let Some((t, bytes)) = rd
+            .next_chunk()
+            .with_context(|| path.display().to_string())?
+        {
+            let t0 = *t0.get_or_insert(t);
+            if cfg.replay_speed > 0.0 {
+                let due =
+                    Duration::from_secs_f64(t.saturating_sub(t0) as f64 * 1e-9 / cfg.replay_speed);
+                let now = start.elapsed();
+                if due > now && node.wait(due - now).is_err() {
+                    break;
+                }
+            } else if n.is_multiple_of(1024) && node.wait(Duration::ZERO).is_err() {
+                break;
+            }
+            n += 1;
+            sh.bytes(bytes)?;
+            sh.maybe_status(true, false)?;
+        }
+        if rd.truncated() {
+            tracing::warn!(
+                "{}: ends inside a record; replayed up to the last whole one",
+                path.display()
+            );
+        }
+        sh.maybe_status(false, true)?;
+        let s = sh.framer.stats;
+        println!(
+            "published {} samples ({} bytes, {} CRC errors, {} resyncs, {} gaps)",
+            sh.ldv.next_seq, s.bytes, s.crc_errors, s.resyncs, s.counter_gaps
+        );
+        return Ok(());
+    }
+    let Some(port) = cfg.port.clone() else {
+        bail!("no source: give --port DEVICE (or port in the config) or --replay FILE")
+    };
+    let mut rec = match &a.record {
+        Some(p) => Some(CaptureWriter::new(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?,
+        ))?),
+        None => None,
+    };
+    let mut buf = [0u8; 512];
+    'reopen: loop {
+        let opened = serialport::new(&port, cfg.baud)
+            .data_bits(serialport::DataBits::Eight)
+            .parity(serialport::Parity::None)
+            .stop_bits(serialport::StopBits::One)
+            .flow_control(serialport::FlowControl::None)
+            .timeout(Duration::from_millis(100))
+            .open_native();
+        let mut tty = match opened {
+            Ok(t) => t,
+            Err(e) => {
+                tracing::error!("{port}: cannot open: {e}");
+                sh.maybe_status(false, true)?;
+                if node.wait(Duration::from_secs(1)).is_err() {
+                    return Ok(());
+                }
+                continue;
+            }
+        };
+        loop {
+            if node.wait(Duration::ZERO).is_err() {
+                return Ok(());
+            }
+            match tty.read(&mut buf) {
+                Ok(0) => {}
+                Ok(k) => {
+                    if let Some(w) = rec.as_mut() {
+                        w.chunk(monotonic_ns(), &buf[..k])
+                            .with_context(|| "writing the capture")?;
+                    }
+                    sh.bytes(&buf[..k])?;
+                }
+                // A signal (SIGTERM) interrupts the read: node.wait above ends the loop.
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::TimedOut
+                            | std::io::ErrorKind::WouldBlock
+                            | std::io::ErrorKind::Interrupted
+                    ) => {}
+                Err(e) => {
+                    sh.link_errors += 1;
+                    tracing::error!("{port}: read failed ({e}); reopening");
+                    sh.maybe_status(false, true)?;
+                    continue 'reopen;
+                }
+            }
+            sh.maybe_status(true, false)?;
+        }
+    }
+}
+
+fn main() -> Result<()> {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .init();
+    match Cli::parse().cmd {
+        Cmd::Run(a) => run(&a),
+        Cmd::Encode(a) => encode(&a),
+    }
+}
