@@ -7,6 +7,7 @@
 
 pub mod candump;
 pub mod crc;
+pub mod live;
 pub mod proto;
 pub mod reassembly;
 

@@ -314,56 +314,35 @@ fn run(a: &RunArgs) -> Result<()> {
     live(&node, &iface, &mut sh)
 }
 
-/// Live SocketCAN loop: FD-capable socket with a read timeout; error frames
-/// counted; an interface that goes down is reopened every second.
+/// Live SocketCAN loop around [`imu_can::live::LiveCan`]: error frames are
+/// counted, an interface that goes down is reopened until it is back.
 fn live(
     node: &iceoryx2::prelude::Node<iceoryx2::prelude::ipc::Service>,
     iface: &str,
     sh: &mut Shell,
 ) -> Result<()> {
-    use socketcan::{CanFdSocket, Socket, SocketOptions};
-    'reopen: loop {
-        let sock = match CanFdSocket::open(iface) {
-            Ok(s) => s,
+    let mut src = loop {
+        match imu_can::live::LiveCan::open(iface, Duration::from_millis(100)) {
+            Ok(s) => break s,
             Err(e) => {
                 tracing::error!("{iface}: cannot open: {e}");
                 sh.maybe_status(false, true)?;
                 if node.wait(Duration::from_secs(1)).is_err() {
                     return Ok(());
                 }
-                continue;
             }
-        };
-        sock.set_read_timeout(Duration::from_millis(100))
-            .with_context(|| format!("{iface}: read timeout"))?;
-        let _ = sock.set_error_filter_accept_all();
-        loop {
-            if node.wait(Duration::ZERO).is_err() {
-                return Ok(());
-            }
-            match sock.read_frame() {
-                Ok(fr) => {
-                    let t_us = monotonic_ns() / 1000;
-                    let any: socketcan::CanAnyFrame = fr;
-                    sh.frame(&RxFrame::from_any(t_us, &any))?;
-                }
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::WouldBlock
-                            | std::io::ErrorKind::TimedOut
-                            | std::io::ErrorKind::Interrupted
-                    ) => {}
-                Err(e) => {
-                    sh.link_errors += 1;
-                    tracing::error!("{iface}: read failed ({e}); reopening");
-                    sh.maybe_status(false, true)?;
-                    continue 'reopen;
-                }
-            }
-            sh.maybe_status(true, false)?;
         }
+    };
+    while node.wait(Duration::ZERO).is_ok() {
+        match src.next_frame(|| monotonic_ns() / 1000) {
+            Ok(Some(f)) => sh.frame(&f)?,
+            Ok(None) => {}
+            Err(e) => tracing::error!("{iface}: {e}; reopening"),
+        }
+        sh.link_errors = src.link_errors;
+        sh.maybe_status(src.is_up(), false)?;
     }
+    Ok(())
 }
 
 fn main() -> Result<()> {
