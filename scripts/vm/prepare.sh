@@ -8,7 +8,7 @@ set -uo pipefail
 cache=${LDVNAV_VM_CACHE:-$(cd "$(dirname "$0")/../.." && pwd)/target/vm-cache}
 mkdir -p "$cache/debs" && cd "$cache/debs" || exit 2
 [ -f "$cache/ready" ] && exit 0
-pkgs="linux-image-amd64 busybox-static qemu-system-x86 qemu-system-common qemu-system-data seabios
+pkgs="linux-image-amd64 busybox-static can-utils qemu-system-x86 qemu-system-common qemu-system-data seabios
       libcapstone4 libfdt1 libpmem1 librdmacm1 libibverbs1 libslirp0 libvdeplug2 libndctl6 libdaxctl1
       libnl-3-200 libnl-route-3-200"
 if ! apt-get download -q $pkgs >/dev/null 2>&1; then

@@ -17,8 +17,13 @@ cp "$root/bin/busybox" "$ird/bin/"
 m=$root/lib/modules/$kver/kernel
 cp "$m/drivers/net/can/dev/can-dev.ko" "$m/net/can/can.ko" "$m/net/can/can-raw.ko" "$m/drivers/net/can/vcan.ko" "$ird/lib/modules/"
 cp "$bin" "$ird/t/bin"
-# The binary's shared libraries, at the paths the loader expects.
-ldd "$bin" | grep -o '/[^ ]*' | while read -r lib; do mkdir -p "$ird$(dirname "$lib")"; cp -L "$lib" "$ird$lib"; done
+# Shared libraries of a binary, at the paths the loader expects.
+libs() { ldd "$1" | grep -o '/[^ ]*' | while read -r lib; do mkdir -p "$ird$(dirname "$lib")"; cp -L "$lib" "$ird$lib"; done; }
+libs "$bin"
+# can-utils for tests that play logs onto the bus.
+for u in canplayer cangen candump; do cp "$root/usr/bin/$u" "$ird/bin/" && libs "$root/usr/bin/$u"; done
+# Extra binaries a test starts (e.g. the driver), at the same absolute paths.
+for x in ${LDVNAV_VM_EXTRA:-}; do mkdir -p "$ird$(dirname "$x")"; cp "$x" "$ird$x"; libs "$x"; done
 args=""
 for a in "$@"; do args="$args $(printf '%q' "$a")"; done
 cat > "$ird/init" <<INIT
