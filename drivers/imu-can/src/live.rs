@@ -35,6 +35,8 @@ impl LiveCan {
         let s = CanFdSocket::open(iface)?;
         s.set_read_timeout(timeout)?;
         s.set_error_filter_accept_all()?;
+        // Kernel receive timestamps (SO_TIMESTAMPNS); wall-clock, converted below.
+        let _ = s.set_recv_timestamp(true);
         Ok(s)
     }
 
@@ -44,7 +46,10 @@ impl LiveCan {
     }
 
     /// Next frame, `Ok(None)` on timeout; `Err` once per failure (the socket
-    /// is then closed and reopened by a later call).
+    /// is then closed and reopened by a later call). The frame's `t_us` is the
+    /// kernel's receive time converted to the clock `now_us` reads (the
+    /// driver passes CLOCK_MONOTONIC): `t = now_mono - (now_wall - t_kernel)`;
+    /// without a kernel timestamp it is `now_us()`.
     pub fn next_frame(&mut self, now_us: impl Fn() -> u64) -> io::Result<Option<RxFrame>> {
         let sock = match &self.sock {
             Some(s) => s,
@@ -60,8 +65,12 @@ impl LiveCan {
                 }
             },
         };
-        match sock.read_frame() {
-            Ok(f) => Ok(Some(RxFrame::from_any(now_us(), &f))),
+        match sock.read_frame_with_timestamp() {
+            Ok((f, t_kernel)) => {
+                let now = now_us();
+                let age_us = std::time::SystemTime::now().duration_since(t_kernel).map_or(0, |d| d.as_micros() as u64);
+                Ok(Some(RxFrame::from_any(now.saturating_sub(age_us), &f)))
+            }
             Err(e)
                 if matches!(
                     e.kind(),

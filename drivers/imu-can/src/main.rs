@@ -171,6 +171,8 @@ struct Shell {
     last_device_us: Option<u32>,
     link_errors: u64,
     last_status: Instant,
+    /// Live source: frame times are CLOCK_MONOTONIC reception times.
+    live_times: bool,
 }
 
 impl Shell {
@@ -201,15 +203,14 @@ impl Shell {
         if d.rec.status & imu_can::proto::status::SENSOR_FAULT != 0 {
             flags |= imu_flags::DEVICE_FAULT;
         }
-        let (dt_s, dev_us) = (
-            self.dt_s,
-            self.device_epoch_us + u64::from(d.rec.device_t_us),
-        );
+        let (dt_s, dev_us) = (self.dt_s, self.device_epoch_us + u64::from(d.rec.device_t_us));
+        // Reception time of the frame that completed the sample.
+        let t_ns = if self.live_times { f.t_us * 1000 } else { monotonic_ns() };
         self.imu.publish(|seq| ImuSample {
             schema: SCHEMA_VERSION,
             flags,
             seq,
-            t_ns: monotonic_ns(),
+            t_ns,
             device_t_us: dev_us,
             device_counter: u32::from(d.rec.counter),
             reserved: 0,
@@ -270,6 +271,7 @@ fn run(a: &RunArgs) -> Result<()> {
         last_device_us: None,
         link_errors: 0,
         last_status: Instant::now(),
+        live_times: a.replay.is_none(),
     };
     if let Some(path) = &a.replay {
         let rd = LogReader::open(path).with_context(|| format!("opening {}", path.display()))?;
