@@ -21,7 +21,7 @@ cp "$bin" "$ird/t/bin"
 libs() { ldd "$1" | grep -o '/[^ ]*' | while read -r lib; do mkdir -p "$ird$(dirname "$lib")"; cp -L "$lib" "$ird$lib"; done; }
 libs "$bin"
 # can-utils for tests that play logs onto the bus.
-for u in canplayer cangen candump; do cp "$root/usr/bin/$u" "$ird/bin/" && libs "$root/usr/bin/$u"; done
+for u in canplayer cangen candump cansend; do cp "$root/usr/bin/$u" "$ird/bin/" && libs "$root/usr/bin/$u"; done
 # Extra binaries a test starts (e.g. the driver), at the same absolute paths.
 for x in ${LDVNAV_VM_EXTRA:-}; do mkdir -p "$ird$(dirname "$x")"; cp "$x" "$ird$x"; libs "$x"; done
 args=""

@@ -68,7 +68,9 @@ impl LiveCan {
         match sock.read_frame_with_timestamp() {
             Ok((f, t_kernel)) => {
                 let now = now_us();
-                let age_us = std::time::SystemTime::now().duration_since(t_kernel).map_or(0, |d| d.as_micros() as u64);
+                let age_us = std::time::SystemTime::now()
+                    .duration_since(t_kernel)
+                    .map_or(0, |d| d.as_micros() as u64);
                 Ok(Some(RxFrame::from_any(now.saturating_sub(age_us), &f)))
             }
             Err(e)

@@ -173,13 +173,15 @@ struct Shell {
     last_status: Instant,
     /// Live source: frame times are CLOCK_MONOTONIC reception times.
     live_times: bool,
+    /// Error frames seen on the bus.
+    error_frames: u64,
 }
 
 impl Shell {
     fn frame(&mut self, f: &RxFrame) -> Result<()> {
         match f.kind {
             FrameKind::Error => {
-                self.link_errors += 1;
+                self.error_frames += 1;
                 tracing::warn!(id = f.id, "CAN error frame");
                 return Ok(());
             }
@@ -203,9 +205,16 @@ impl Shell {
         if d.rec.status & imu_can::proto::status::SENSOR_FAULT != 0 {
             flags |= imu_flags::DEVICE_FAULT;
         }
-        let (dt_s, dev_us) = (self.dt_s, self.device_epoch_us + u64::from(d.rec.device_t_us));
+        let (dt_s, dev_us) = (
+            self.dt_s,
+            self.device_epoch_us + u64::from(d.rec.device_t_us),
+        );
         // Reception time of the frame that completed the sample.
-        let t_ns = if self.live_times { f.t_us * 1000 } else { monotonic_ns() };
+        let t_ns = if self.live_times {
+            f.t_us * 1000
+        } else {
+            monotonic_ns()
+        };
         self.imu.publish(|seq| ImuSample {
             schema: SCHEMA_VERSION,
             flags,
@@ -229,7 +238,8 @@ impl Shell {
         self.imu.update_connections();
         let s = self.reasm.stats;
         let published = self.imu.next_seq;
-        let link_errors = self.link_errors;
+        // Socket failures plus error frames reported by the controller.
+        let link_errors = self.link_errors + self.error_frames;
         self.status.publish(|seq| DriverStatus {
             schema: SCHEMA_VERSION,
             driver: driver_kind::IMU_CAN,
@@ -272,6 +282,7 @@ fn run(a: &RunArgs) -> Result<()> {
         link_errors: 0,
         last_status: Instant::now(),
         live_times: a.replay.is_none(),
+        error_frames: 0,
     };
     if let Some(path) = &a.replay {
         let rd = LogReader::open(path).with_context(|| format!("opening {}", path.display()))?;

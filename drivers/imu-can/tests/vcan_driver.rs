@@ -93,8 +93,14 @@ fn driver_process_reads_canplayer_on_vcan() {
     // Kernel receive timestamps converted to CLOCK_MONOTONIC: recent, ordered.
     let now = driver_common::monotonic_ns();
     let last = got.last().unwrap().t_ns;
-    println!("last sample received {:.3} s ago (monotonic)", (now - last) as f64 * 1e-9);
-    assert!(last <= now && now - last < 5_000_000_000, "t_ns {last} vs now {now}");
+    println!(
+        "last sample received {:.3} s ago (monotonic)",
+        (now - last) as f64 * 1e-9
+    );
+    assert!(
+        last <= now && now - last < 5_000_000_000,
+        "t_ns {last} vs now {now}"
+    );
     assert!(got.windows(2).all(|w| w[1].t_ns >= w[0].t_ns));
 }
 

@@ -97,6 +97,28 @@ fn live_socketcan_on_vcan() {
     assert_eq!(a.stats.decoded, 300, "{:?}", a.stats);
     assert_eq!(a.stats.foreign, 1);
     assert_eq!(a.stats.counter_gaps, 0);
+    // An error frame (CAN_ERR_FLAG in the identifier, as a controller reports
+    // bus errors) reaches the source as such.
+    let st = std::process::Command::new("cansend")
+        .args([iface.as_str(), "20000004#0000080000000000"])
+        .status()
+        .expect("cansend");
+    assert!(st.success());
+    let end = Instant::now() + Duration::from_secs(3);
+    let mut err_frame = None;
+    while err_frame.is_none() && Instant::now() < end {
+        if let Ok(Some(f)) = rx.next_frame(now_us) {
+            if f.kind == imu_can::candump::FrameKind::Error {
+                err_frame = Some(f);
+            }
+        }
+    }
+    let ef = err_frame.expect("error frame not delivered");
+    println!(
+        "error frame received: id {:#x}, data {:02x?}",
+        ef.id,
+        ef.bytes()
+    );
     // The interface goes down (cable pulled / bus-off): the source reports it,
     // then recovers by itself once the interface is back.
     ip(&["link", "set", &iface, "down"]);
