@@ -6,10 +6,12 @@
 #![forbid(unsafe_code)]
 
 pub mod candump;
+pub mod clock;
 pub mod crc;
 pub mod live;
 pub mod proto;
 pub mod reassembly;
+pub mod source;
 
 pub use proto::ImuRecord;
 pub use reassembly::{CanIds, DecodeStats, Decoded, Reassembler};

@@ -4,7 +4,9 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};
-use imu_can::candump::{FrameKind, LogReader, RxFrame};
+use imu_can::candump::{FrameKind, RxFrame};
+use imu_can::live::LiveCan;
+use imu_can::source::{FrameSource, Replay, SourceEvent};
 use imu_can::{CanIds, ImuRecord, Reassembler};
 use ldvnav_types::{driver_kind, imu_flags, service, DriverStatus, ImuSample, SCHEMA_VERSION};
 use std::path::PathBuf;
@@ -284,77 +286,67 @@ fn run(a: &RunArgs) -> Result<()> {
         live_times: a.replay.is_none(),
         error_frames: 0,
     };
-    if let Some(path) = &a.replay {
-        let rd = LogReader::open(path).with_context(|| format!("opening {}", path.display()))?;
-        let start = Instant::now();
-        let mut t0: Option<u64> = None;
-        for (n, r) in rd.enumerate() {
-            let f = match r {
-                Ok(f) => f,
-                Err((line, e)) => {
-                    tracing::warn!("{}:{line}: skipped: {e}", path.display());
-                    sh.reasm.stats.malformed += 1;
-                    continue;
-                }
+    let mut src: Box<dyn FrameSource> = match &a.replay {
+        Some(path) => Box::new(
+            Replay::open(path, cfg.replay_speed)
+                .with_context(|| format!("opening {}", path.display()))?,
+        ),
+        None => {
+            let Some(iface) = cfg.iface.clone() else {
+                bail!("no source: give --iface IFACE (or iface in the config) or --replay FILE")
             };
-            let t0 = *t0.get_or_insert(f.t_us);
-            if cfg.replay_speed > 0.0 {
-                let due = Duration::from_secs_f64(
-                    (f.t_us.saturating_sub(t0)) as f64 * 1e-6 / cfg.replay_speed,
-                );
-                let now = start.elapsed();
-                if due > now && node.wait(due - now).is_err() {
+            loop {
+                match LiveCan::open(&iface, Duration::from_millis(100)) {
+                    Ok(s) => break Box::new(s),
+                    Err(e) => {
+                        tracing::error!("{iface}: cannot open: {e}");
+                        sh.maybe_status(false, true)?;
+                        if node.wait(Duration::from_secs(1)).is_err() {
+                            return Ok(());
+                        }
+                    }
+                }
+            }
+        }
+    };
+    sh.live_times = src.live_times();
+    let mut polls = 0u64;
+    loop {
+        match src.poll() {
+            SourceEvent::Frame(f) => sh.frame(&f)?,
+            SourceEvent::Idle(d) => {
+                if node.wait(d).is_err() {
                     break; // SIGTERM / SIGINT
                 }
-            } else if n.is_multiple_of(1024) && node.wait(Duration::ZERO).is_err() {
-                break;
             }
-            sh.frame(&f)?;
-            sh.maybe_status(true, false)?;
+            SourceEvent::LinkError(e) => tracing::error!("link: {e}; reopening"),
+            SourceEvent::End => break,
         }
-        sh.maybe_status(false, true)?;
-        let s = sh.reasm.stats;
-        tracing::info!(?s, published = sh.imu.next_seq, "replay finished");
-        println!(
-            "published {} samples ({} frames, {} CRC errors, {} incomplete, {} gaps)",
-            sh.imu.next_seq, s.frames, s.crc_errors, s.incomplete, s.counter_gaps
-        );
-        return Ok(());
-    }
-    let Some(iface) = cfg.iface.clone() else {
-        bail!("no source: give --iface IFACE (or iface in the config) or --replay FILE")
-    };
-    live(&node, &iface, &mut sh)
-}
-
-/// Live SocketCAN loop around [`imu_can::live::LiveCan`]: error frames are
-/// counted, an interface that goes down is reopened until it is back.
-fn live(
-    node: &iceoryx2::prelude::Node<iceoryx2::prelude::ipc::Service>,
-    iface: &str,
-    sh: &mut Shell,
-) -> Result<()> {
-    let mut src = loop {
-        match imu_can::live::LiveCan::open(iface, Duration::from_millis(100)) {
-            Ok(s) => break s,
-            Err(e) => {
-                tracing::error!("{iface}: cannot open: {e}");
-                sh.maybe_status(false, true)?;
-                if node.wait(Duration::from_secs(1)).is_err() {
-                    return Ok(());
-                }
-            }
+        polls += 1;
+        // Signals are checked while idle; a busy source is checked every 1024 polls.
+        if polls.is_multiple_of(1024) && node.wait(Duration::ZERO).is_err() {
+            break;
         }
-    };
-    while node.wait(Duration::ZERO).is_ok() {
-        match src.next_frame(|| monotonic_ns() / 1000) {
-            Ok(Some(f)) => sh.frame(&f)?,
-            Ok(None) => {}
-            Err(e) => tracing::error!("{iface}: {e}; reopening"),
-        }
-        sh.link_errors = src.link_errors;
+        sh.link_errors = src.link_errors();
         sh.maybe_status(src.is_up(), false)?;
     }
+    sh.maybe_status(false, true)?;
+    let s = sh.reasm.stats;
+    tracing::info!(
+        ?s,
+        published = sh.imu.next_seq,
+        parse_errors = src.parse_errors(),
+        "stopped"
+    );
+    println!(
+        "published {} samples ({} frames, {} CRC errors, {} incomplete, {} gaps, {} unparsable log lines)",
+        sh.imu.next_seq,
+        s.frames,
+        s.crc_errors,
+        s.incomplete,
+        s.counter_gaps,
+        src.parse_errors()
+    );
     Ok(())
 }
 
