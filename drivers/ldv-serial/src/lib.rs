@@ -6,5 +6,6 @@
 
 pub mod capture;
 pub mod proto;
+pub mod source;
 
 pub use proto::{Decoded, Framer, FramerStats, LdvFrame};

@@ -6,9 +6,9 @@ use clap::{Parser, Subcommand};
 use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};
 use ldv_serial::capture::{CaptureReader, CaptureWriter};
 use ldv_serial::proto::status;
+use ldv_serial::source::{ByteEvent, ByteSource, CaptureReplay, SerialLive};
 use ldv_serial::{Framer, LdvFrame};
 use ldvnav_types::{driver_kind, ldv_flags, service, DriverStatus, LdvSample, SCHEMA_VERSION};
-use std::io::Read;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -226,106 +226,79 @@ fn run(a: &RunArgs) -> Result<()> {
         link_errors: 0,
         last_status: Instant::now(),
     };
-    if let Some(path) = &a.replay {
-        let f = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-        let mut rd = CaptureReader::new(std::io::BufReader::new(f))
-            .with_context(|| path.display().to_string())?;
-        let start = Instant::now();
-        let mut t0: Option<u64> = None;
-        let mut n = 0u64;
-        while let Some((t, bytes)) = rd
-            .next_chunk()
-            .with_context(|| path.display().to_string())?
-        {
-            let t0 = *t0.get_or_insert(t);
-            if cfg.replay_speed > 0.0 {
-                let due =
-                    Duration::from_secs_f64(t.saturating_sub(t0) as f64 * 1e-9 / cfg.replay_speed);
-                let now = start.elapsed();
-                if due > now && node.wait(due - now).is_err() {
-                    break;
+    let mut src: Box<dyn ByteSource> = match &a.replay {
+        Some(path) => {
+            let f =
+                std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
+            let rd = CaptureReader::new(std::io::BufReader::new(f))
+                .with_context(|| path.display().to_string())?;
+            Box::new(CaptureReplay::new(rd, cfg.replay_speed))
+        }
+        None => {
+            let Some(port) = cfg.port.clone() else {
+                bail!("no source: give --port DEVICE (or port in the config) or --replay FILE")
+            };
+            loop {
+                match SerialLive::open(&port, cfg.baud, monotonic_ns) {
+                    Ok(s) => break Box::new(s),
+                    Err(e) => {
+                        tracing::error!("{port}: cannot open: {e}");
+                        sh.maybe_status(false, true)?;
+                        if node.wait(Duration::from_secs(1)).is_err() {
+                            return Ok(());
+                        }
+                    }
                 }
-            } else if n.is_multiple_of(1024) && node.wait(Duration::ZERO).is_err() {
-                break;
             }
-            n += 1;
-            sh.bytes(bytes)?;
-            sh.maybe_status(true, false)?;
         }
-        if rd.truncated() {
-            tracing::warn!(
-                "{}: ends inside a record; replayed up to the last whole one",
-                path.display()
-            );
-        }
-        sh.maybe_status(false, true)?;
-        let s = sh.framer.stats;
-        println!(
-            "published {} samples ({} bytes, {} CRC errors, {} resyncs, {} gaps)",
-            sh.ldv.next_seq, s.bytes, s.crc_errors, s.resyncs, s.counter_gaps
-        );
-        return Ok(());
-    }
-    let Some(port) = cfg.port.clone() else {
-        bail!("no source: give --port DEVICE (or port in the config) or --replay FILE")
     };
-    let mut rec = match &a.record {
-        Some(p) => Some(CaptureWriter::new(std::io::BufWriter::new(
+    let mut rec = match (&a.record, a.replay.is_none()) {
+        (Some(p), true) => Some(CaptureWriter::new(std::io::BufWriter::new(
             std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?,
         ))?),
-        None => None,
+        (Some(_), false) => bail!("--record applies to a live port, not to --replay"),
+        _ => None,
     };
-    let mut buf = [0u8; 512];
-    'reopen: loop {
-        let opened = serialport::new(&port, cfg.baud)
-            .data_bits(serialport::DataBits::Eight)
-            .parity(serialport::Parity::None)
-            .stop_bits(serialport::StopBits::One)
-            .flow_control(serialport::FlowControl::None)
-            .timeout(Duration::from_millis(100))
-            .open_native();
-        let mut tty = match opened {
-            Ok(t) => t,
-            Err(e) => {
-                tracing::error!("{port}: cannot open: {e}");
-                sh.maybe_status(false, true)?;
-                if node.wait(Duration::from_secs(1)).is_err() {
-                    return Ok(());
+    let mut buf = vec![0u8; 4096];
+    let mut polls = 0u64;
+    loop {
+        match src.poll(&mut buf) {
+            ByteEvent::Bytes { n, t_ns } => {
+                if let Some(w) = rec.as_mut() {
+                    w.chunk(t_ns, &buf[..n]).context("writing the capture")?;
                 }
-                continue;
+                sh.bytes(&buf[..n])?;
             }
-        };
-        loop {
-            if node.wait(Duration::ZERO).is_err() {
-                return Ok(());
-            }
-            match tty.read(&mut buf) {
-                Ok(0) => {}
-                Ok(k) => {
-                    if let Some(w) = rec.as_mut() {
-                        w.chunk(monotonic_ns(), &buf[..k])
-                            .with_context(|| "writing the capture")?;
-                    }
-                    sh.bytes(&buf[..k])?;
-                }
-                // A signal (SIGTERM) interrupts the read: node.wait above ends the loop.
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::TimedOut
-                            | std::io::ErrorKind::WouldBlock
-                            | std::io::ErrorKind::Interrupted
-                    ) => {}
-                Err(e) => {
-                    sh.link_errors += 1;
-                    tracing::error!("{port}: read failed ({e}); reopening");
-                    sh.maybe_status(false, true)?;
-                    continue 'reopen;
+            ByteEvent::Idle(d) => {
+                if node.wait(d).is_err() {
+                    break; // SIGTERM / SIGINT
                 }
             }
-            sh.maybe_status(true, false)?;
+            ByteEvent::LinkError(e) => {
+                tracing::error!("{e}; reopening");
+                if node.wait(Duration::from_millis(200)).is_err() {
+                    break;
+                }
+            }
+            ByteEvent::End => break,
         }
+        polls += 1;
+        if polls.is_multiple_of(1024) && node.wait(Duration::ZERO).is_err() {
+            break;
+        }
+        sh.link_errors = src.link_errors();
+        sh.maybe_status(src.is_up(), false)?;
     }
+    if let Some(w) = rec {
+        w.finish().context("closing the capture")?;
+    }
+    sh.maybe_status(false, true)?;
+    let s = sh.framer.stats;
+    println!(
+        "published {} samples ({} bytes, {} CRC errors, {} resyncs, {} gaps)",
+        sh.ldv.next_seq, s.bytes, s.crc_errors, s.resyncs, s.counter_gaps
+    );
+    Ok(())
 }
 
 fn main() -> Result<()> {
