@@ -69,6 +69,31 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
     Ok(node)
 }
 
+/// Port factory of a publish-subscribe service with the system's QoS, the
+/// one place it is set (docs/messages.md): every publisher and subscriber
+/// must open the service with the same settings.
+pub fn open_pubsub<T: std::fmt::Debug + ZeroCopySend + 'static>(
+    node: &Node<ipc::Service>,
+    service: &str,
+) -> Result<
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
+    IpcError,
+> {
+    let name = ServiceName::new(service).map_err(|e| IpcError::Config {
+        field: "service name",
+        reason: format!("{service}: {e:?}"),
+    })?;
+    node.service_builder(&name)
+        .publish_subscribe::<T>()
+        .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+        .history_size(0)
+        .max_subscribers(16)
+        .max_publishers(2)
+        .enable_safe_overflow(true)
+        .open_or_create()
+        .map_err(|e| IpcError::Service(service.into(), format!("{e:?}")))
+}
+
 /// A typed publisher that wakes subscribers through `<service>/event`.
 pub struct EventPublisher<T: std::fmt::Debug + ZeroCopySend + 'static> {
     name: String,
@@ -90,16 +115,7 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> EventPublisher<T> {
                 reason: format!("{n}: {e:?}"),
             })
         };
-        let ps = node
-            .service_builder(&sn(service)?)
-            .publish_subscribe::<T>()
-            .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
-            .history_size(0)
-            .max_subscribers(16)
-            .max_publishers(2)
-            .enable_safe_overflow(true)
-            .open_or_create()
-            .map_err(|e| IpcError::Service(service.into(), format!("{e:?}")))?;
+        let ps = open_pubsub::<T>(node, service)?;
         let publisher = ps
             .publisher_builder()
             .create()
@@ -158,20 +174,7 @@ pub fn subscriber<T: std::fmt::Debug + ZeroCopySend + Copy + 'static>(
     node: &Node<ipc::Service>,
     service: &str,
 ) -> Result<iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>, IpcError> {
-    let name = ServiceName::new(service).map_err(|e| IpcError::Config {
-        field: "service name",
-        reason: format!("{service}: {e:?}"),
-    })?;
-    let ps = node
-        .service_builder(&name)
-        .publish_subscribe::<T>()
-        .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
-        .history_size(0)
-        .max_subscribers(16)
-        .max_publishers(2)
-        .enable_safe_overflow(true)
-        .open_or_create()
-        .map_err(|e| IpcError::Service(service.into(), format!("{e:?}")))?;
+    let ps = open_pubsub::<T>(node, service)?;
     ps.subscriber_builder()
         .buffer_size(SUBSCRIBER_BUFFER)
         .create()

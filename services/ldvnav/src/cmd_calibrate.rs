@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_core::navigator::{Navigator, NavigatorConfig, NavigatorState};
-use nav_core::{Geodetic, InsConfig, Phase};
+use nav_core::{InsConfig, Phase};
 use nav_io::ImuFormat;
 use serde_json::json;
 use std::io::Write;
@@ -20,18 +20,9 @@ pub struct Args {
     /// LDV file `t,v` (plain or .gz).
     #[arg(long)]
     pub ldv: PathBuf,
-    /// Latitude of the static start, deg.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lat: f64,
-    /// Longitude, deg.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lon: f64,
-    /// Ellipsoidal height, m.
-    #[arg(long, allow_negative_numbers = true)]
-    pub h: f64,
-    /// Length of the static start, s.
-    #[arg(long, default_value_t = 900.0)]
-    pub static_s: f64,
+    /// Static start: position and length.
+    #[command(flatten)]
+    pub site: crate::site::SiteArgs,
     /// carrier-centre (the paper's model) | traditional (ref. [13], 21 states).
     #[arg(long, default_value = "carrier-centre")]
     pub model: LdvModelKind,
@@ -60,9 +51,9 @@ pub struct Args {
 
 /// Navigator configuration from the arguments.
 pub fn config(a: &Args) -> NavigatorConfig {
-    let mut ins = InsConfig::new(Geodetic::from_deg(a.lat, a.lon, a.h));
-    ins.static_s = a.static_s;
-    ins.coarse_s = (a.static_s / 15.0).clamp(1.0, 60.0);
+    let mut ins = InsConfig::new(a.site.position());
+    ins.static_s = a.site.static_s;
+    ins.coarse_s = (a.site.static_s / 15.0).clamp(1.0, 60.0);
     let mut ldv = LdvFilterConfig::default();
     ldv.meas.model = a.model;
     ldv.meas.slip_state = a.slip_state && a.model == LdvModelKind::CarrierCentre;
@@ -170,7 +161,7 @@ pub fn run(a: &Args) -> Result<()> {
     anyhow::ensure!(
         st.phase == Phase::Navigating,
         "the recording ended before the {} s static alignment finished",
-        a.static_s
+        a.site.static_s
     );
     let doc = calibration_json(
         &st,

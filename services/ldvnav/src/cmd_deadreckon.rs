@@ -27,18 +27,9 @@ pub struct Args {
     /// Reference positions of the IMU centre, `t,lat_deg,lon_deg,h_m`.
     #[arg(long)]
     pub reference: PathBuf,
-    /// Latitude of the static start, deg.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lat: f64,
-    /// Longitude, deg.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lon: f64,
-    /// Ellipsoidal height, m.
-    #[arg(long, allow_negative_numbers = true)]
-    pub h: f64,
-    /// Length of the static start, s.
-    #[arg(long, default_value_t = 900.0)]
-    pub static_s: f64,
+    /// Static start: position and length.
+    #[command(flatten)]
+    pub site: crate::site::SiteArgs,
     /// Initial attitude ROLL,PITCH,YAW in degrees instead of the alignment's.
     #[arg(long, allow_hyphen_values = true)]
     pub init_attitude_deg: Option<String>,
@@ -139,8 +130,8 @@ pub fn run(a: &Args) -> Result<()> {
         .as_deref()
         .map(parse_attitude)
         .transpose()?;
-    let pos0 = Geodetic::from_deg(a.lat, a.lon, a.h);
-    let al = align(&imu, pos0, a.static_s)?;
+    let pos0 = a.site.position();
+    let al = align(&imu, pos0, a.site.static_s)?;
     let st = al.ins.state();
     let q_nb = init_att.map_or(st.nav.q_nb, |e| q_nb_from_euler(&e));
     let init = NavState {

@@ -8,6 +8,7 @@ mod cmd_simulate;
 mod drive;
 mod plots;
 mod run;
+mod site;
 
 use clap::{Parser, Subcommand};
 
