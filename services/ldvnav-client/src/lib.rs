@@ -98,7 +98,7 @@ pub struct Subscription<T: Message> {
 
 impl<T: Message> Subscription<T> {
     /// The next sample in order, if one is waiting.
-    pub fn next(&mut self) -> Result<Option<T>, ClientError> {
+    pub fn try_next(&mut self) -> Result<Option<T>, ClientError> {
         let Some(s) = self
             .sub
             .receive()
@@ -121,7 +121,7 @@ impl<T: Message> Subscription<T> {
 
     /// Drain what is waiting and return the newest sample seen so far.
     pub fn latest(&mut self) -> Result<Option<T>, ClientError> {
-        while self.next()?.is_some() {}
+        while self.try_next()?.is_some() {}
         Ok(self.latest)
     }
 
