@@ -8,7 +8,11 @@ fn bad_config_names_the_field() {
     let run = |toml: &str| {
         let p = dir.path().join("imu.toml");
         std::fs::write(&p, toml).unwrap();
-        let out = Command::new(exe).args(["run", "--config", p.to_str().unwrap()]).env("LDVNAV_IPC_PREFIX", "ldvt_cfg_").output().unwrap();
+        let out = Command::new(exe)
+            .args(["run", "--config", p.to_str().unwrap()])
+            .env("LDVNAV_IPC_PREFIX", "ldvt_cfg_")
+            .output()
+            .unwrap();
         assert!(!out.status.success());
         format!("{:#}", String::from_utf8_lossy(&out.stderr))
     };

@@ -10,6 +10,7 @@ mod error;
 mod imu;
 mod lines;
 mod simple;
+pub mod store;
 
 pub use error::IoError;
 pub use imu::{read_imu, read_imu_csv, read_kfgins, write_imu_csv, ImuFormat};
