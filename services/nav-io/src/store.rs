@@ -95,7 +95,7 @@ pub fn from_text(path: &Path, text: &str) -> Result<StoredCalibration, IoError> 
     let mut covariance = [[0.0; 8]; 8];
     for (i, row) in d.covariance.iter().enumerate() {
         covariance[i].copy_from_slice(row);
-        if !(covariance[i][i] >= 0.0) {
+        if covariance[i][i].is_nan() || covariance[i][i] < 0.0 {
             return Err(bad(
                 path,
                 "covariance",
