@@ -46,7 +46,7 @@ pub mod ldv_flags {
 }
 
 /// One IMU epoch: increments over the device's sample interval, b axes R-F-U.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, serde::Serialize, serde::Deserialize)]
 #[type_name("ldvnav::ImuSample.v1")]
 #[repr(C)]
 pub struct ImuSample {
@@ -73,7 +73,7 @@ pub struct ImuSample {
 }
 
 /// One LDV reading.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, serde::Serialize, serde::Deserialize)]
 #[type_name("ldvnav::LdvSample.v1")]
 #[repr(C)]
 pub struct LdvSample {
@@ -104,7 +104,9 @@ pub mod driver_kind {
 }
 
 /// Driver health, published at 1 Hz. Counters are totals since start.
-#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Default, ZeroCopySend, serde::Serialize, serde::Deserialize,
+)]
 #[type_name("ldvnav::DriverStatus.v1")]
 #[repr(C)]
 pub struct DriverStatus {
