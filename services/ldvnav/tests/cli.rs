@@ -207,3 +207,92 @@ fn bad_inputs_get_clear_errors() {
         "{out}"
     );
 }
+
+#[test]
+fn kfgins_increment_file_calibrates_like_the_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = d.join("rec");
+    assert!(
+        ldvnav(&[
+            "simulate",
+            "--drive",
+            "short",
+            "--seed",
+            "5",
+            "--out",
+            rec.to_str().unwrap()
+        ])
+        .0
+    );
+    // The same IMU data as a KF-GINS file: time, angle and velocity increments, forward-right-down.
+    let csv = std::fs::read_to_string(rec.join("imu.csv")).unwrap();
+    let mut k = String::new();
+    let mut prev: Option<f64> = None;
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    for r in &rows {
+        let dt = match prev {
+            Some(p) => r[0] - p,
+            None => rows[1][0] - rows[0][0],
+        };
+        prev = Some(r[0]);
+        // RFU (x right, y forward, z up) -> FRD (x forward, y right, z down)
+        k += &format!(
+            "{} {} {} {} {} {} {}\n",
+            r[0],
+            r[2] * dt,
+            r[1] * dt,
+            -r[3] * dt,
+            r[5] * dt,
+            r[4] * dt,
+            -r[6] * dt
+        );
+    }
+    std::fs::write(d.join("imu.kfgins.txt"), k).unwrap();
+    let f = |n: &str| rec.join(n).to_str().unwrap().to_string();
+    let run = |imu: &str, fmt: &str, out: &str| {
+        let o = d.join(out);
+        let (ok, text) = ldvnav(&[
+            "calibrate",
+            "--imu",
+            imu,
+            "--imu-format",
+            fmt,
+            "--ldv",
+            &f("ldv.csv"),
+            "--lat",
+            "28.2",
+            "--lon",
+            "112.9",
+            "--h",
+            "50",
+            "--static-s",
+            "60",
+            "--out",
+            o.to_str().unwrap(),
+        ]);
+        assert!(ok, "{text}");
+        json(&o.join("calibration.json"))
+    };
+    let a = run(&f("imu.csv"), "csv", "a");
+    let b = run(d.join("imu.kfgins.txt").to_str().unwrap(), "kfgins", "b");
+    for key in ["dk", "phi_x_deg", "phi_z_deg"] {
+        let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+        assert!(
+            (x - y).abs() <= 1e-9 * x.abs().max(1e-6),
+            "{key}: csv {x} vs kfgins {y}"
+        );
+    }
+    for i in 0..3 {
+        let (x, y) = (
+            a["l_bg_m"][i].as_f64().unwrap(),
+            b["l_bg_m"][i].as_f64().unwrap(),
+        );
+        assert!((x - y).abs() < 1e-9, "l_bg_m[{i}]: {x} vs {y}");
+    }
+    assert_eq!(a["updates"], b["updates"]);
+}
