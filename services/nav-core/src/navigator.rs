@@ -205,13 +205,24 @@ impl Navigator {
         a.w_prev_b = a.w_cur_b;
         a.w_cur_b = inc.d_theta_b / inc.dt_s;
         a.det.push_imu(&inc);
-        // Queued LDV samples now covered by this epoch.
-        for i in 0..QUEUE {
-            if let Some(l) = self.queue[i] {
-                if l.t_s <= s.t_s {
-                    self.queue[i] = None;
-                    Self::use_ldv(a, &l);
-                }
+        // Queued LDV samples now covered by this epoch, oldest first; one
+        // older than the previous epoch (possible after an IMU gap) is late.
+        loop {
+            let next = (0..QUEUE)
+                .filter(|&i| self.queue[i].is_some_and(|l| l.t_s <= s.t_s))
+                .min_by(|&i, &j| {
+                    let (ti, tj) = (
+                        self.queue[i].map_or(0.0, |q| q.t_s),
+                        self.queue[j].map_or(0.0, |q| q.t_s),
+                    );
+                    ti.total_cmp(&tj)
+                });
+            let Some(i) = next else { break };
+            let Some(l) = self.queue[i].take() else { break };
+            if l.t_s <= a.prev.t_s {
+                a.filt.counters.late += 1;
+            } else {
+                Self::use_ldv(a, &l);
             }
         }
         Ok(())

@@ -123,3 +123,54 @@ fn bad_config_names_the_field() {
         .to_string()
         .contains("init_pos"));
 }
+
+#[test]
+fn queued_ldv_samples_are_used_in_time_order() {
+    use nav_core::navigator::{LdvSample, Navigator, NavigatorConfig};
+    let rec = simulate(
+        &ProfileBuilder::new(0.0)
+            .stand(12.0)
+            .accelerate(5.0, 5.0)
+            .cruise(5.0)
+            .build(),
+        &SimConfig::paper(4),
+    );
+    let mut ins = InsConfig::new(rec.config.start);
+    ins.static_s = 10.0;
+    ins.coarse_s = 2.0;
+    let mut nav = Navigator::new(NavigatorConfig {
+        ins,
+        ldv: Default::default(),
+    })
+    .unwrap();
+    let k = 3800; // 19 s: moving at 5 m/s
+    for s in &rec.imu[..k] {
+        nav.push_imu(s).unwrap();
+    }
+    let t = rec.imu[k - 1].t_s;
+    let before = nav.state().counters.updates;
+    // Arrival order mixed up, all ahead of the last IMU epoch: they wait.
+    for dt in [0.0048, 0.0021, 0.0073] {
+        let out = nav
+            .push_ldv(&LdvSample {
+                t_s: t + dt,
+                speed_mps: rec.truth_at(t + dt).speed_mps,
+            })
+            .unwrap();
+        assert_eq!(out, nav_core::ldv_filter::LdvOutcome::Queued);
+    }
+    // The next epoch (t + 5 ms) covers two of them: applied oldest first.
+    nav.push_imu(&rec.imu[k]).unwrap();
+    let st = nav.state();
+    assert_eq!(st.counters.updates, before + 2, "{:?}", st.counters);
+    assert!(
+        (st.velocity.t_s - (t + 0.0048)).abs() < 1e-9,
+        "last applied {} (slot order would end at t+0.0021)",
+        st.velocity.t_s - t
+    );
+    nav.push_imu(&rec.imu[k + 1]).unwrap();
+    let st = nav.state();
+    assert_eq!(st.counters.updates, before + 3);
+    assert!((st.velocity.t_s - (t + 0.0073)).abs() < 1e-9);
+    assert_eq!(st.counters.late, 0);
+}
