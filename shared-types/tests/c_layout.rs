@@ -3,6 +3,7 @@
 //! compared with `size_of` / `offset_of!` here. Without a C compiler the test
 //! says SKIPPED loudly.
 use ldvnav_types::{DriverStatus, ImuSample, LdvSample, SCHEMA_VERSION};
+use std::io::Write;
 use std::mem::{offset_of, size_of};
 
 #[test]
@@ -45,7 +46,10 @@ int main(void) {
     {
         Ok(o) => o,
         Err(e) => {
-            eprintln!("\n!! SKIPPED C header layout test: no C compiler '{cc}': {e}\n");
+            let _ = writeln!(
+                std::io::stderr(),
+                "\n!! SKIPPED C header layout test: no C compiler '{cc}': {e}\n"
+            );
             return;
         }
     };

@@ -6,6 +6,7 @@
 //! SKIPPED with the reason.
 use driver_common::{node, subscriber, IpcSettings};
 use ldvnav_types::{service, ImuSample};
+use std::io::Write;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
@@ -14,7 +15,11 @@ fn driver_process_reads_canplayer_on_vcan() {
     let required = std::env::var_os("LDVNAV_REQUIRE_VCAN").is_some();
     if let Err(e) = imu_can::live::LiveCan::open("vcan0", Duration::from_millis(10)) {
         assert!(!required, "vcan0: {e}");
-        eprintln!("\n!! SKIPPED driver-on-vcan test: vcan0: {e}; .ci/run runs it in a VM\n");
+        // Straight to the stderr handle: libtest does not capture it, so the skip is seen.
+        let _ = writeln!(
+            std::io::stderr(),
+            "\n!! SKIPPED driver-on-vcan test: vcan0: {e}; .ci/run runs it in a VM\n"
+        );
         return;
     }
     let exe = env!("CARGO_BIN_EXE_imu-can-driver");

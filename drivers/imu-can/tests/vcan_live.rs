@@ -6,6 +6,7 @@ use imu_can::live::LiveCan;
 use imu_can::proto::ImuRecord;
 use imu_can::{CanIds, Reassembler};
 use socketcan::{CanDataFrame, CanFdFrame, CanFdSocket, EmbeddedFrame, Socket, StandardId};
+use std::io::Write;
 use std::time::{Duration, Instant};
 
 fn now_us() -> u64 {
@@ -68,7 +69,8 @@ fn live_socketcan_on_vcan() {
     let mut rx = match LiveCan::open(&iface, Duration::from_millis(50)) {
         Ok(r) => r,
         Err(e) if !required => {
-            eprintln!("\n!! SKIPPED live SocketCAN test: {iface}: {e} (raw OS error {:?}); .ci/run runs it in a VM\n", e.raw_os_error());
+            // Straight to the stderr handle: libtest does not capture it, so the skip is seen.
+            let _ = writeln!(std::io::stderr(), "\n!! SKIPPED live SocketCAN test: {iface}: {e} (raw OS error {:?}); .ci/run runs it in a VM\n", e.raw_os_error());
             return;
         }
         Err(e) => panic!("{iface}: {e}"),
