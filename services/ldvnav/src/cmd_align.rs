@@ -12,18 +12,9 @@ pub struct Args {
     /// IMU file layout: csv | kfgins.
     #[arg(long, default_value = "csv")]
     pub imu_format: ImuFormat,
-    /// Latitude of the static site, deg.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lat: f64,
-    /// Longitude, deg.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lon: f64,
-    /// Ellipsoidal height, m.
-    #[arg(long, allow_negative_numbers = true)]
-    pub h: f64,
-    /// Length of the static start, s.
-    #[arg(long, default_value_t = 900.0)]
-    pub static_s: f64,
+    /// Static start: position and length.
+    #[command(flatten)]
+    pub site: crate::site::SiteArgs,
 }
 
 /// Result of aligning a file.
@@ -56,23 +47,27 @@ pub fn align(imu: &[nav_core::ImuIncrement], pos: Geodetic, static_s: f64) -> Re
 
 pub fn run(a: &Args) -> Result<()> {
     let imu = nav_io::read_imu(&a.imu, a.imu_format)?;
-    let res = align(&imu, Geodetic::from_deg(a.lat, a.lon, a.h), a.static_s)?;
+    let res = align(&imu, a.site.position(), a.site.static_s)?;
     let st = res.ins.state();
     let p = res.ins.covariance().context("no covariance")?;
     let arcsec = |x: f64| x.to_degrees() * 3600.0;
+    // Tilt covariance in body axes (b: x right = pitch axis, y forward = roll axis).
+    let c_nb = st.nav.c_nb();
+    let p_phi = p.fixed_view::<3, 3>(0, 0).into_owned();
+    let p_b = c_nb.transpose() * p_phi * c_nb;
     println!(
         "alignment over {:.0} s ({} epochs, {} rejected)",
-        a.static_s, st.accepted, st.rejected
+        a.site.static_s, st.accepted, st.rejected
     );
     println!(
         "  roll  {:+.6} deg  (1 sigma {:.1} arcsec)",
         st.euler.roll.to_degrees(),
-        arcsec(p[(1, 1)].sqrt())
+        arcsec(p_b[(1, 1)].sqrt())
     );
     println!(
         "  pitch {:+.6} deg  (1 sigma {:.1} arcsec)",
         st.euler.pitch.to_degrees(),
-        arcsec(p[(0, 0)].sqrt())
+        arcsec(p_b[(0, 0)].sqrt())
     );
     println!(
         "  yaw   {:+.5} deg, true heading {:.5} deg  (1 sigma {:.4} deg)",

@@ -194,16 +194,7 @@ pub fn run(a: &Args) -> Result<()> {
 pub fn print_table(st: &NavigatorState) {
     let e = st.cal.as_array();
     let s = st.cal_sigma;
-    let names = [
-        "phi_x (deg)",
-        "phi_z (deg)",
-        "dk",
-        "l_bg_x (m)",
-        "l_bg_y (m)",
-        "l_bg_z (m)",
-        "l_mg_x (m)",
-        "l_mg_z (m)",
-    ];
+    let names = crate::plots::CAL_NAMES;
     println!(
         "  {:<12} {:>12} {:>11}  status",
         "parameter", "estimate", "1 sigma"

@@ -8,6 +8,18 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
+/// Display names of the 8 calibration parameters, state order (angles in degrees).
+pub const CAL_NAMES: [&str; 8] = [
+    "phi_x (deg)",
+    "phi_z (deg)",
+    "dk",
+    "l_bg_x (m)",
+    "l_bg_y (m)",
+    "l_bg_z (m)",
+    "l_mg_x (m)",
+    "l_mg_z (m)",
+];
+
 fn fonts() {
     FONT.call_once(|| {
         // The font ships with the tool, so plots never depend on system fonts.
@@ -27,16 +39,7 @@ fn e<E: std::fmt::Debug>(x: E) -> anyhow::Error {
 /// `rows`: `[t, est x8, sigma x8]` with angles in degrees.
 pub fn convergence(path: &Path, rows: &[[f64; 17]]) -> Result<()> {
     fonts();
-    let names = [
-        "phi_x (deg)",
-        "phi_z (deg)",
-        "dk",
-        "l_bg_x (m)",
-        "l_bg_y (m)",
-        "l_bg_z (m)",
-        "l_mg_x (m)",
-        "l_mg_z (m)",
-    ];
+    let names = CAL_NAMES;
     let root = BitMapBackend::new(path, (1400, 1600)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let panels = root.split_evenly((4, 2));
