@@ -6,6 +6,9 @@
 #![forbid(unsafe_code)]
 use iceoryx2::prelude::ZeroCopySend;
 
+mod fusion;
+pub use fusion::*;
+
 /// Version of every layout in this crate.
 pub const SCHEMA_VERSION: u32 = 1;
 
@@ -21,6 +24,28 @@ pub mod service {
     pub const IMU_EVENT: &str = "ldvnav/imu/event";
     /// Event service a subscriber waits on for new LDV samples.
     pub const LDV_EVENT: &str = "ldvnav/ldv/event";
+    /// Event service of [`DRIVER_STATUS`].
+    pub const DRIVER_STATUS_EVENT: &str = "ldvnav/driver-status/event";
+    /// Compensated velocity from fusiond, at the LDV rate.
+    pub const VELOCITY: &str = "ldvnav/velocity";
+    /// Event service of [`VELOCITY`].
+    pub const VELOCITY_EVENT: &str = "ldvnav/velocity/event";
+    /// Navigation state from fusiond.
+    pub const NAV: &str = "ldvnav/nav";
+    /// Event service of [`NAV`].
+    pub const NAV_EVENT: &str = "ldvnav/nav/event";
+    /// Calibration state from fusiond.
+    pub const CALIBRATION: &str = "ldvnav/calibration";
+    /// Event service of [`CALIBRATION`].
+    pub const CALIBRATION_EVENT: &str = "ldvnav/calibration/event";
+    /// fusiond status at 1 Hz.
+    pub const STATUS: &str = "ldvnav/status";
+    /// Event service of [`STATUS`].
+    pub const STATUS_EVENT: &str = "ldvnav/status/event";
+    /// Dead-reckoned position from deadreckond.
+    pub const DR: &str = "ldvnav/dr";
+    /// Event service of [`DR`].
+    pub const DR_EVENT: &str = "ldvnav/dr/event";
 }
 
 /// Validity bits of [`ImuSample::flags`].

@@ -277,7 +277,7 @@ fn run(a: &RunArgs) -> Result<()> {
             fd: cfg.fd_id,
         }),
         imu: EventPublisher::new(&node, service::IMU, service::IMU_EVENT)?,
-        status: EventPublisher::new(&node, service::DRIVER_STATUS, "ldvnav/driver-status/event")?,
+        status: EventPublisher::new(&node, service::DRIVER_STATUS, service::DRIVER_STATUS_EVENT)?,
         dt_s: 1.0 / cfg.sample_rate_hz,
         device_epoch_us: 0,
         last_device_us: None,

@@ -220,7 +220,7 @@ fn run(a: &RunArgs) -> Result<()> {
     let mut sh = Shell {
         framer: Framer::new(),
         ldv: EventPublisher::new(&node, service::LDV, service::LDV_EVENT)?,
-        status: EventPublisher::new(&node, service::DRIVER_STATUS, "ldvnav/driver-status/event")?,
+        status: EventPublisher::new(&node, service::DRIVER_STATUS, service::DRIVER_STATUS_EVENT)?,
         epoch_us: 0,
         last_dev: None,
         link_errors: 0,
