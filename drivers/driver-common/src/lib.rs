@@ -9,6 +9,9 @@ use iceoryx2::port::update_connections::UpdateConnections;
 use iceoryx2::prelude::*;
 use thiserror::Error;
 
+mod sub;
+pub use sub::{EventSubscriber, SeqTracker, SeqVerdict, Sequenced};
+
 /// Errors of the IPC shell; each names what failed.
 #[derive(Debug, Error)]
 pub enum IpcError {
@@ -24,6 +27,9 @@ pub enum IpcError {
     /// Sending failed.
     #[error("iceoryx2 send on '{0}': {1}")]
     Send(String, String),
+    /// Receiving failed.
+    #[error("iceoryx2 receive on '{0}': {1}")]
+    Receive(String, String),
     /// A configuration value is invalid.
     #[error("invalid {field}: {reason}")]
     Config { field: &'static str, reason: String },

@@ -12,9 +12,12 @@
 //! Subscriptions count lost samples from gaps in the publishers' sequence
 //! numbers (a slow reader loses its oldest samples; it never blocks a publisher).
 #![forbid(unsafe_code)]
-use driver_common::{node, subscriber, IpcError, IpcSettings};
+use driver_common::{node, subscriber, IpcError, IpcSettings, SeqTracker, Sequenced};
 use iceoryx2::prelude::{ipc, Node, ZeroCopySend};
-use ldvnav_types::{service, DriverStatus, ImuSample, LdvSample};
+use ldvnav_types::{
+    service, CalibrationMsg, DrMsg, DriverStatus, FusionStatus, ImuSample, LdvSample, NavStateMsg,
+    VelocityMsg,
+};
 use thiserror::Error;
 
 /// The one error type of the client.
@@ -28,34 +31,29 @@ pub enum ClientError {
     Receive(&'static str, String),
 }
 
-/// A message type with its service and sequence number.
-pub trait Message: Copy + std::fmt::Debug + ZeroCopySend + 'static {
+/// A message type with its service.
+pub trait Message: Copy + std::fmt::Debug + ZeroCopySend + Sequenced + 'static {
     /// Its service name.
     const SERVICE: &'static str;
-    /// Its sequence number.
-    fn seq(&self) -> u64;
 }
 
-impl Message for ImuSample {
-    const SERVICE: &'static str = service::IMU;
-    fn seq(&self) -> u64 {
-        self.seq
-    }
+macro_rules! message {
+    ($($t:ty => $s:expr),* $(,)?) => {$(
+        impl Message for $t {
+            const SERVICE: &'static str = $s;
+        }
+    )*};
 }
-
-impl Message for LdvSample {
-    const SERVICE: &'static str = service::LDV;
-    fn seq(&self) -> u64 {
-        self.seq
-    }
-}
-
-impl Message for DriverStatus {
-    const SERVICE: &'static str = service::DRIVER_STATUS;
-    fn seq(&self) -> u64 {
-        self.seq
-    }
-}
+message!(
+    ImuSample => service::IMU,
+    LdvSample => service::LDV,
+    DriverStatus => service::DRIVER_STATUS,
+    VelocityMsg => service::VELOCITY,
+    NavStateMsg => service::NAV,
+    CalibrationMsg => service::CALIBRATION,
+    FusionStatus => service::STATUS,
+    DrMsg => service::DR,
+);
 
 /// A connection to the system (its iceoryx2 prefix from `LDVNAV_IPC_PREFIX`).
 pub struct Client {
@@ -79,10 +77,8 @@ impl Client {
     pub fn subscribe<T: Message>(&self) -> Result<Subscription<T>, ClientError> {
         Ok(Subscription {
             sub: subscriber::<T>(&self.node, T::SERVICE)?,
-            last_seq: None,
-            lost: 0,
+            seq: SeqTracker::default(),
             latest: None,
-            received: 0,
         })
     }
 }
@@ -90,33 +86,28 @@ impl Client {
 /// A typed subscription that counts losses.
 pub struct Subscription<T: Message> {
     sub: iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>,
-    last_seq: Option<u64>,
-    lost: u64,
+    seq: SeqTracker,
     latest: Option<T>,
-    received: u64,
 }
 
 impl<T: Message> Subscription<T> {
-    /// The next sample in order, if one is waiting.
+    /// The next sample in order, if one is waiting (duplicates dropped; a
+    /// restarted publisher starting again at 0 is not a loss).
     pub fn try_next(&mut self) -> Result<Option<T>, ClientError> {
-        let Some(s) = self
-            .sub
-            .receive()
-            .map_err(|e| ClientError::Receive(T::SERVICE, format!("{e:?}")))?
-        else {
-            return Ok(None);
-        };
-        let v = *s;
-        if let Some(last) = self.last_seq {
-            // A restarted publisher starts again at 0: not a loss.
-            if v.seq() > last + 1 {
-                self.lost += v.seq() - last - 1;
+        loop {
+            let Some(s) = self
+                .sub
+                .receive()
+                .map_err(|e| ClientError::Receive(T::SERVICE, format!("{e:?}")))?
+            else {
+                return Ok(None);
+            };
+            let v = *s;
+            if self.seq.observe(v.seq()) != driver_common::SeqVerdict::Duplicate {
+                self.latest = Some(v);
+                return Ok(Some(v));
             }
         }
-        self.last_seq = Some(v.seq());
-        self.latest = Some(v);
-        self.received += 1;
-        Ok(Some(v))
     }
 
     /// Drain what is waiting and return the newest sample seen so far.
@@ -127,11 +118,16 @@ impl<T: Message> Subscription<T> {
 
     /// Samples lost so far (gaps in the sequence numbers).
     pub fn lost(&self) -> u64 {
-        self.lost
+        self.seq.lost
     }
 
     /// Samples received so far.
     pub fn received(&self) -> u64 {
-        self.received
+        self.seq.received
+    }
+
+    /// Publisher restarts seen (sequence numbers started again).
+    pub fn restarts(&self) -> u64 {
+        self.seq.restarts
     }
 }

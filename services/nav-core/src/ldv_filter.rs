@@ -38,6 +38,9 @@ pub struct LdvFilterConfig {
     pub prior: LdvCalibration,
     /// Prior 1-sigma.
     pub prior_sigma: CalibrationSigma,
+    /// Full prior covariance of the 8 calibration states (a saved
+    /// calibration); when set it replaces their `prior_sigma` diagonal.
+    pub prior_cov: Option<Cov8>,
     /// IMU noise for the process model.
     pub noise: ImuNoise,
     /// A parameter is reported converged when its sigma is below this
@@ -67,6 +70,7 @@ impl Default for LdvFilterConfig {
             zupt_sigma_mps: 2e-3,
             prior: LdvCalibration::default(),
             prior_sigma: CalibrationSigma::default(),
+            prior_cov: None,
             noise: ImuNoise::navigation_grade(),
             converged_sigma: [phi, phi, 1.5e-5, lev, lev, lev, lev, lev],
         }
@@ -147,6 +151,10 @@ impl LdvFilter {
             if cfg.meas.pitch_state {
                 set(idx::PITCH_C, s.pitch_c);
             }
+        }
+        if let Some(c) = &cfg.prior_cov {
+            p.fixed_view_mut::<{ idx::N_CAL }, { idx::N_CAL }>(idx::CAL.start, idx::CAL.start)
+                .copy_from(c);
         }
         Self {
             kf: Kf::new(p),

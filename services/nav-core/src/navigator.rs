@@ -49,6 +49,8 @@ pub struct CompensatedVelocity {
     pub v_b_m: Vec3,
     /// LDV-derived velocity of O_b in n axes.
     pub v_b_n: Vec3,
+    /// 1-sigma of the forward speed from the reading's noise model, m/s.
+    pub sigma_speed_mps: f64,
 }
 
 /// Snapshot of the navigator.
@@ -284,6 +286,38 @@ impl Navigator {
         let w_eb_b = w_ib_b - c_nb.transpose() * w_ie_n;
         let cfg = a.filt.cfg;
         a.det.push_speed(l.speed_mps);
+        // The compensated velocity of every reading (also those not used in
+        // an update), with the calibration before this reading's update.
+        // Forward acceleration of the car over the last IMU interval (m axes).
+        let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
+        let c_nm = c_nb
+            * crate::ldv_meas::misalignment(
+                a.filt.cal.phi_x,
+                a.filt.cal.phi_z,
+                cfg.meas.exact_rotation,
+            )[0];
+        let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
+        let m = measure(
+            &MeasInput {
+                c_nb,
+                v_n,
+                w_eb_b,
+                w_ie_n,
+                reading_mps: l.speed_mps,
+                accel_fwd_mps2,
+            },
+            &a.filt.cal,
+            &cfg.meas,
+        );
+        let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps)
+            / (1.0 + a.filt.cal.dk);
+        a.velocity = CompensatedVelocity {
+            t_s: l.t_s,
+            speed_g_mps: m.speed_g_mps,
+            v_b_m: m.v_b_m,
+            v_b_n: m.c_nm * m.v_b_m,
+            sigma_speed_mps: sig_fwd,
+        };
         let (dx, outcome) = if l.speed_mps.abs() < cfg.min_speed_mps {
             if a.det.is_stationary() {
                 // The residual motion a stationary verdict allows (|reading|
@@ -297,29 +331,6 @@ impl Navigator {
                 (None, LdvOutcome::Slow)
             }
         } else {
-            // Forward acceleration of the car over the last IMU interval (m axes).
-            let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
-            let c_nm = c_nb
-                * crate::ldv_meas::misalignment(
-                    a.filt.cal.phi_x,
-                    a.filt.cal.phi_z,
-                    cfg.meas.exact_rotation,
-                )[0];
-            let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
-            let m = measure(
-                &MeasInput {
-                    c_nb,
-                    v_n,
-                    w_eb_b,
-                    w_ie_n,
-                    reading_mps: l.speed_mps,
-                    accel_fwd_mps2,
-                },
-                &a.filt.cal,
-                &cfg.meas,
-            );
-            let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps)
-                / (1.0 + a.filt.cal.dk);
             let r = r_n(
                 &m.c_nm,
                 cfg.nhc_sigma_lat_mps,
@@ -330,12 +341,6 @@ impl Navigator {
             if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
                 a.last_nis = nis;
             }
-            a.velocity = CompensatedVelocity {
-                t_s: l.t_s,
-                speed_g_mps: m.speed_g_mps,
-                v_b_m: m.v_b_m,
-                v_b_n: m.c_nm * m.v_b_m,
-            };
             (dx, out)
         };
         if let Some(dx) = dx {
