@@ -1,0 +1,246 @@
+//! fusiond's TOML configuration (docs/services.md lists every field). Unknown
+//! fields are errors; every check names its field.
+use crate::FusionError;
+use nav_core::calib::LdvModelKind;
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_core::navigator::NavigatorConfig;
+use nav_core::{Geodetic, InsConfig};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// Where the vehicle stands for its static alignment.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Site {
+    /// Latitude, deg.
+    pub lat_deg: f64,
+    /// Longitude, deg.
+    pub lon_deg: f64,
+    /// Ellipsoidal height, m.
+    pub h_m: f64,
+    /// Static alignment length, s.
+    #[serde(default = "d_static")]
+    pub static_s: f64,
+}
+
+/// Filter settings.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Filter {
+    /// "carrier-centre" (the paper's) or "traditional".
+    pub model: String,
+    /// Estimate the tyre-slip coefficient.
+    pub slip_state: bool,
+    /// Estimate the suspension pitch compliance.
+    pub pitch_state: bool,
+    /// Lateral NHC noise, m/s.
+    pub nhc_sigma_lat_mps: f64,
+    /// Vertical NHC noise, m/s.
+    pub nhc_sigma_up_mps: f64,
+    /// NIS gate (3 dof).
+    pub gate_nis: f64,
+    /// No update below this speed, m/s.
+    pub min_speed_mps: f64,
+}
+
+/// Input timing (docs/services.md, "Input order" and "Gaps").
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Timing {
+    /// Longest an IMU epoch waits for a late LDV reading, ms.
+    pub reorder_window_ms: f64,
+    /// Smallest interval between LDV readings, ms.
+    pub ldv_min_interval_ms: f64,
+    /// Nominal IMU interval, ms.
+    pub imu_interval_ms: f64,
+    /// No IMU sample for this long (reception time): IMU lost, ms.
+    pub imu_timeout_ms: f64,
+    /// No LDV reading for this long: LDV lost, inertial only, ms.
+    pub ldv_timeout_ms: f64,
+    /// IMU gaps up to this long are bridged at constant rate; longer ones restart the alignment, ms.
+    pub max_bridge_ms: f64,
+    /// Added to the LDV's device time to put it on the IMU's, µs.
+    pub ldv_clock_offset_us: i64,
+}
+
+/// Outputs.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Publish the navigation state every Nth IMU epoch.
+    pub nav_divisor: u32,
+}
+
+/// Calibration persistence.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Persistence {
+    /// Calibration file (loaded as the prior, saved periodically and at exit); empty: none.
+    pub path: PathBuf,
+    /// Save period, s.
+    pub save_period_s: f64,
+}
+
+/// The whole file.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FusionConfig {
+    /// Static start site.
+    pub site: Site,
+    /// Filter.
+    #[serde(default)]
+    pub filter: Filter,
+    /// Timing.
+    #[serde(default)]
+    pub timing: Timing,
+    /// Outputs.
+    #[serde(default)]
+    pub output: Output,
+    /// Persistence.
+    #[serde(default)]
+    pub calibration: Persistence,
+}
+
+fn d_static() -> f64 {
+    900.0
+}
+
+impl Default for Filter {
+    fn default() -> Self {
+        let d = LdvFilterConfig::default();
+        Self {
+            model: "carrier-centre".into(),
+            slip_state: false,
+            pitch_state: false,
+            nhc_sigma_lat_mps: d.nhc_sigma_lat_mps,
+            nhc_sigma_up_mps: d.nhc_sigma_up_mps,
+            gate_nis: d.gate_nis,
+            min_speed_mps: d.min_speed_mps,
+        }
+    }
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Self {
+            reorder_window_ms: 50.0,
+            ldv_min_interval_ms: 5.0,
+            imu_interval_ms: 5.0,
+            imu_timeout_ms: 200.0,
+            ldv_timeout_ms: 500.0,
+            max_bridge_ms: 50.0,
+            ldv_clock_offset_us: 0,
+        }
+    }
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { nav_divisor: 1 }
+    }
+}
+
+impl Default for Persistence {
+    fn default() -> Self {
+        Self {
+            path: PathBuf::new(),
+            save_period_s: 60.0,
+        }
+    }
+}
+
+fn bad(field: &str, reason: impl Into<String>) -> FusionError {
+    FusionError::Config {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn positive(field: &str, x: f64) -> Result<(), FusionError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, format!("must be finite and > 0, got {x}")))
+    }
+}
+
+impl FusionConfig {
+    /// Parse TOML text; errors name the field.
+    pub fn from_toml(text: &str) -> Result<Self, FusionError> {
+        let c: Self = toml::from_str(text).map_err(|e| bad("file", e.message().to_string()))?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Check every value.
+    pub fn validate(&self) -> Result<(), FusionError> {
+        let s = &self.site;
+        if !(s.lat_deg.is_finite() && s.lat_deg.abs() <= 86.0) {
+            return Err(bad("site.lat_deg", "must be within +/-86 deg"));
+        }
+        if !(s.lon_deg.is_finite() && s.lon_deg.abs() <= 180.0) {
+            return Err(bad("site.lon_deg", "must be within +/-180 deg"));
+        }
+        if !(s.h_m.is_finite() && s.h_m.abs() < 10_000.0) {
+            return Err(bad("site.h_m", "must be within +/-10 km"));
+        }
+        positive("site.static_s", s.static_s)?;
+        let f = &self.filter;
+        model_kind(&f.model)?;
+        positive("filter.nhc_sigma_lat_mps", f.nhc_sigma_lat_mps)?;
+        positive("filter.nhc_sigma_up_mps", f.nhc_sigma_up_mps)?;
+        positive("filter.gate_nis", f.gate_nis)?;
+        positive("filter.min_speed_mps", f.min_speed_mps)?;
+        let t = &self.timing;
+        if !(t.reorder_window_ms.is_finite() && (0.0..=1000.0).contains(&t.reorder_window_ms)) {
+            return Err(bad("timing.reorder_window_ms", "must be in [0, 1000]"));
+        }
+        positive("timing.ldv_min_interval_ms", t.ldv_min_interval_ms)?;
+        positive("timing.imu_interval_ms", t.imu_interval_ms)?;
+        positive("timing.imu_timeout_ms", t.imu_timeout_ms)?;
+        positive("timing.ldv_timeout_ms", t.ldv_timeout_ms)?;
+        if !(t.max_bridge_ms.is_finite() && t.max_bridge_ms >= 0.0 && t.max_bridge_ms < 100.0) {
+            return Err(bad(
+                "timing.max_bridge_ms",
+                "must be in [0, 100) (the navigator's largest interval)",
+            ));
+        }
+        if self.output.nav_divisor == 0 {
+            return Err(bad("output.nav_divisor", "must be >= 1"));
+        }
+        positive("calibration.save_period_s", self.calibration.save_period_s)?;
+        Ok(())
+    }
+
+    /// The navigator's configuration.
+    pub fn navigator(&self) -> Result<NavigatorConfig, FusionError> {
+        let s = &self.site;
+        let mut ins = InsConfig::new(Geodetic::from_deg(s.lat_deg, s.lon_deg, s.h_m));
+        ins.static_s = s.static_s;
+        ins.coarse_s = (s.static_s / 15.0).clamp(1.0, 60.0);
+        ins.validate()?;
+        let f = &self.filter;
+        let model = model_kind(&f.model)?;
+        let mut ldv = LdvFilterConfig::default();
+        ldv.meas.model = model;
+        ldv.meas.slip_state = f.slip_state && model == LdvModelKind::CarrierCentre;
+        ldv.meas.pitch_state = f.pitch_state && model == LdvModelKind::CarrierCentre;
+        ldv.nhc_sigma_lat_mps = f.nhc_sigma_lat_mps;
+        ldv.nhc_sigma_up_mps = f.nhc_sigma_up_mps;
+        ldv.gate_nis = f.gate_nis;
+        ldv.min_speed_mps = f.min_speed_mps;
+        Ok(NavigatorConfig { ins, ldv })
+    }
+}
+
+/// The model named in the file.
+pub fn model_kind(name: &str) -> Result<LdvModelKind, FusionError> {
+    match name {
+        "carrier-centre" => Ok(LdvModelKind::CarrierCentre),
+        "traditional" => Ok(LdvModelKind::Traditional),
+        other => Err(bad(
+            "filter.model",
+            format!("'{other}': expected \"carrier-centre\" or \"traditional\""),
+        )),
+    }
+}

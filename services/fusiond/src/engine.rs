@@ -1,0 +1,465 @@
+//! The fusion engine: validated, time-ordered inputs into the navigator,
+//! messages out. Pure: the caller passes the reception clock (`now_ns`) and
+//! takes the messages; no I/O, IPC or clock reads here. Rules:
+//! docs/services.md ("Input checks", "Input order", "Gaps", "Degraded modes").
+use crate::config::{model_kind, FusionConfig};
+use crate::msgs;
+use crate::reorder::{MergeConfig, Merger, Released, Timed};
+use crate::FusionError;
+use ldvnav_types::{alarms, imu_flags, ldv_flags, nav_flags, ImuSample, LdvSample};
+use nav_core::calib::LdvModelKind;
+use nav_core::ldv_filter::LdvOutcome;
+use nav_core::navigator::{LdvSample as NavLdv, Navigator, NavigatorConfig, NavigatorState};
+use nav_core::stationary::{StationaryConfig, StationaryDetector};
+use nav_core::{ImuIncrement, Phase, Vec3};
+use std::collections::VecDeque;
+
+/// An IMU sample on the navigation time base.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuIn {
+    /// Navigation time, µs.
+    pub t_us: i64,
+    /// The sample.
+    pub s: ImuSample,
+}
+
+/// An LDV reading on the navigation time base.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LdvIn {
+    /// Navigation time, µs.
+    pub t_us: i64,
+    /// The sample.
+    pub s: LdvSample,
+}
+
+impl Timed for ImuIn {
+    fn t_us(&self) -> i64 {
+        self.t_us
+    }
+}
+impl Timed for LdvIn {
+    fn t_us(&self) -> i64 {
+        self.t_us
+    }
+}
+
+/// A message to publish (sequence number and publication time still to fill).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Out {
+    /// `ldvnav/nav`.
+    Nav(ldvnav_types::NavStateMsg),
+    /// `ldvnav/velocity`.
+    Velocity(ldvnav_types::VelocityMsg),
+    /// `ldvnav/calibration`.
+    Calibration(ldvnav_types::CalibrationMsg),
+}
+
+/// Engine counters (totals since start).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EngineCounters {
+    /// IMU samples accepted by the input checks.
+    pub imu_ok: u64,
+    /// LDV readings accepted by the input checks.
+    pub ldv_ok: u64,
+    /// Samples refused by the input checks.
+    pub invalid: u64,
+    /// IMU gaps bridged at constant rate.
+    pub bridged: u64,
+    /// Navigator restarts (IMU gap too long to bridge).
+    pub resets: u64,
+    /// Alignments abandoned because the vehicle moved.
+    pub align_restarts: u64,
+    /// LDV readings that came before the first IMU sample.
+    pub before_imu: u64,
+}
+
+/// Largest plausible rate (rad/s) and specific force (m/s^2) of a car's IMU.
+const MAX_RATE: f64 = 10.0;
+const MAX_FORCE: f64 = 200.0;
+
+/// The engine.
+pub struct Fusion {
+    cfg: FusionConfig,
+    nav_cfg: NavigatorConfig,
+    model: LdvModelKind,
+    nav: Option<Navigator>,
+    det: StationaryDetector<100>,
+    merger: Merger<ImuIn, LdvIn>,
+    t0_us: Option<u64>,
+    last_pushed_us: Option<i64>,
+    out: VecDeque<Out>,
+    epochs: u64,
+    last_imu_rx_ns: Option<u64>,
+    last_ldv_rx_ns: Option<u64>,
+    newest_imu_us: i64,
+    newest_ldv_us: i64,
+    imu_lost: bool,
+    ldv_lost: bool,
+    from_file: bool,
+    last_cal_us: Option<i64>,
+    last_cal_values: [f64; 8],
+    nis_sum: f64,
+    nis_n: u64,
+    /// Counters.
+    pub counters: EngineCounters,
+    /// Generation of the last successful save, for the calibration message.
+    pub saved_generation: u64,
+    /// The last save failed.
+    pub save_failed: bool,
+}
+
+impl Fusion {
+    /// New engine; `prior` is a loaded calibration (None: the configured defaults).
+    pub fn new(
+        cfg: &FusionConfig,
+        prior: Option<&nav_io::store::StoredCalibration>,
+    ) -> Result<Self, FusionError> {
+        cfg.validate()?;
+        let mut nav_cfg = cfg.navigator()?;
+        if let Some(p) = prior {
+            crate::persist::apply_prior(&mut nav_cfg.ldv, p);
+        }
+        // Fail at start-up, not at the first stop.
+        Navigator::new(nav_cfg)?;
+        let t = &cfg.timing;
+        let ms = |x: f64| (x * 1000.0).round() as i64;
+        Ok(Self {
+            model: model_kind(&cfg.filter.model)?,
+            nav_cfg,
+            nav: None,
+            det: StationaryDetector::new(StationaryConfig {
+                speed_max: 0.05,
+                ..StationaryConfig::default()
+            }),
+            merger: Merger::new(MergeConfig {
+                window_us: ms(t.reorder_window_ms),
+                ldv_min_interval_us: ms(t.ldv_min_interval_ms),
+                imu_capacity: 256,
+                ldv_capacity: 128,
+            }),
+            t0_us: None,
+            last_pushed_us: None,
+            out: VecDeque::with_capacity(64),
+            epochs: 0,
+            last_imu_rx_ns: None,
+            last_ldv_rx_ns: None,
+            newest_imu_us: i64::MIN,
+            newest_ldv_us: i64::MIN,
+            imu_lost: false,
+            ldv_lost: false,
+            from_file: prior.is_some(),
+            last_cal_us: None,
+            last_cal_values: [f64::NAN; 8],
+            nis_sum: 0.0,
+            nis_n: 0,
+            counters: EngineCounters::default(),
+            saved_generation: prior.map_or(0, |p| p.generation),
+            save_failed: false,
+            cfg: cfg.clone(),
+        })
+    }
+
+    fn imu_ok(s: &ImuSample) -> bool {
+        let fin = |a: &[f64; 3]| a.iter().all(|x| x.is_finite());
+        let norm = |a: &[f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        s.flags & imu_flags::VALID != 0
+            && s.flags & imu_flags::DEVICE_FAULT == 0
+            && s.dt_s.is_finite()
+            && s.dt_s > 0.0
+            && s.dt_s <= 0.1
+            && fin(&s.d_theta_rad)
+            && fin(&s.d_v_mps)
+            && norm(&s.d_theta_rad) <= MAX_RATE * s.dt_s
+            && norm(&s.d_v_mps) <= MAX_FORCE * s.dt_s
+    }
+
+    /// Offer an IMU sample received at `now_ns`.
+    pub fn push_imu(&mut self, s: &ImuSample, now_ns: u64) {
+        self.last_imu_rx_ns = Some(now_ns);
+        if !Self::imu_ok(s) {
+            self.counters.invalid += 1;
+            return;
+        }
+        self.counters.imu_ok += 1;
+        let t0 = *self.t0_us.get_or_insert(s.device_t_us);
+        let t_us = s.device_t_us as i64 - t0 as i64;
+        self.newest_imu_us = self.newest_imu_us.max(t_us);
+        self.merger.push_imu(ImuIn { t_us, s: *s });
+        self.process();
+    }
+
+    /// Offer an LDV reading received at `now_ns`.
+    pub fn push_ldv(&mut self, s: &LdvSample, now_ns: u64) {
+        self.last_ldv_rx_ns = Some(now_ns);
+        let ok = s.flags & ldv_flags::VALID != 0
+            && s.flags & ldv_flags::LOW_SIGNAL == 0
+            && s.speed_mps.is_finite()
+            && s.speed_mps.abs() < 100.0;
+        if !ok {
+            self.counters.invalid += 1;
+            return;
+        }
+        let Some(t0) = self.t0_us else {
+            self.counters.before_imu += 1;
+            return;
+        };
+        self.counters.ldv_ok += 1;
+        let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
+        self.newest_ldv_us = self.newest_ldv_us.max(t_us);
+        self.merger.push_ldv(LdvIn { t_us, s: *s });
+        self.process();
+    }
+
+    /// Housekeeping at `now_ns`: stream timeouts (degraded modes).
+    pub fn tick(&mut self, now_ns: u64) {
+        let since = |t: Option<u64>| t.map_or(u64::MAX, |t| now_ns.saturating_sub(t));
+        let ms = |x: f64| (x * 1e6) as u64;
+        self.imu_lost = since(self.last_imu_rx_ns) > ms(self.cfg.timing.imu_timeout_ms);
+        let ldv_lost = since(self.last_ldv_rx_ns) > ms(self.cfg.timing.ldv_timeout_ms);
+        if ldv_lost != self.ldv_lost {
+            if ldv_lost {
+                tracing::warn!("LDV lost: inertial only");
+            } else {
+                tracing::info!("LDV back");
+            }
+        }
+        self.ldv_lost = ldv_lost;
+        self.merger.set_ldv_down(ldv_lost);
+        self.process();
+    }
+
+    fn process(&mut self) {
+        while let Some(r) = self.merger.pop() {
+            match r {
+                Released::Imu(x) => self.step_imu(&x),
+                Released::Ldv(x) => self.step_ldv(&x),
+            }
+        }
+    }
+
+    fn reset(&mut self) {
+        if let Some(n) = &self.nav {
+            // Keep what was learnt as the next prior.
+            let st = n.state();
+            if st.phase == Phase::Navigating && st.cal.is_finite() {
+                self.nav_cfg.ldv.prior = st.cal;
+                self.nav_cfg.ldv.prior_cov = Some(st.cal_cov);
+            }
+        }
+        self.nav = None;
+        self.det = StationaryDetector::new(StationaryConfig {
+            speed_max: 0.05,
+            ..StationaryConfig::default()
+        });
+        self.last_pushed_us = None;
+    }
+
+    fn step_imu(&mut self, x: &ImuIn) {
+        let s = &x.s;
+        let mut inc = ImuIncrement {
+            t_s: x.t_us as f64 * 1e-6,
+            dt_s: s.dt_s,
+            d_theta_b: Vec3::from(s.d_theta_rad),
+            d_v_b: Vec3::from(s.d_v_mps),
+        };
+        let mut flags = 0;
+        if let Some(last) = self.last_pushed_us {
+            let gap_s = (x.t_us - last) as f64 * 1e-6;
+            if gap_s > 1.5 * s.dt_s {
+                if gap_s <= self.cfg.timing.max_bridge_ms * 1e-3 {
+                    // Constant rate over the gap (docs/services.md, "Gaps").
+                    let k = gap_s / s.dt_s;
+                    inc.dt_s = gap_s;
+                    inc.d_theta_b *= k;
+                    inc.d_v_b *= k;
+                    flags |= nav_flags::AFTER_IMU_GAP;
+                    self.counters.bridged += 1;
+                } else {
+                    tracing::warn!(gap_s, "IMU gap too long to bridge: navigation restarts");
+                    self.counters.resets += 1;
+                    self.reset();
+                }
+            }
+        }
+        self.last_pushed_us = Some(x.t_us);
+        let aligning = self
+            .nav
+            .as_ref()
+            .is_none_or(|n| n.state().phase != Phase::Navigating);
+        if aligning {
+            self.det.push_imu(&inc);
+            if self.nav.is_some() && !self.det.is_stationary() {
+                tracing::warn!("vehicle moved during the alignment: waiting for the next stop");
+                self.counters.align_restarts += 1;
+                self.reset();
+                self.last_pushed_us = Some(x.t_us);
+            }
+            if self.nav.is_none() {
+                if !self.det.is_stationary() {
+                    return;
+                }
+                match Navigator::new(self.nav_cfg) {
+                    Ok(n) => self.nav = Some(n),
+                    Err(e) => {
+                        tracing::error!("navigator: {e}");
+                        return;
+                    }
+                }
+            }
+        }
+        let Some(nav) = self.nav.as_mut() else { return };
+        if nav.push_imu(&inc).is_err() {
+            self.counters.invalid += 1;
+            return;
+        }
+        self.epochs += 1;
+        if self.epochs % u64::from(self.cfg.output.nav_divisor) == 0 {
+            let st = nav.state();
+            if st.phase == Phase::Navigating {
+                flags |= if self.ldv_lost {
+                    nav_flags::INERTIAL_ONLY
+                } else {
+                    nav_flags::LDV_AIDED
+                };
+            }
+            let mut m = msgs::nav_msg(&st, nav.covariance(), flags, x.t_us.max(0) as u64);
+            m.source_seq = s.seq;
+            m.source_t_ns = s.t_ns;
+            self.emit(Out::Nav(m));
+        }
+    }
+
+    fn step_ldv(&mut self, x: &LdvIn) {
+        let speed = x.s.speed_mps;
+        let navigating = self
+            .nav
+            .as_ref()
+            .is_some_and(|n| n.state().phase == Phase::Navigating);
+        if !navigating {
+            self.det.push_speed(speed);
+            return;
+        }
+        let Some(nav) = self.nav.as_mut() else { return };
+        let l = NavLdv {
+            t_s: x.t_us as f64 * 1e-6,
+            speed_mps: speed,
+        };
+        let outcome = match nav.push_ldv(&l) {
+            Ok(o) => o,
+            Err(_) => return, // counted by the navigator (late / invalid)
+        };
+        if matches!(outcome, LdvOutcome::Queued | LdvOutcome::Aligning) {
+            return;
+        }
+        if let LdvOutcome::Updated { nis } = outcome {
+            self.nis_sum += nis;
+            self.nis_n += 1;
+        }
+        let st = nav.state();
+        let Some(p) = nav.covariance() else { return };
+        let t_nav = x.t_us.max(0) as u64;
+        let mut v = msgs::velocity_msg(&st, p, outcome, speed, t_nav);
+        v.source_seq = x.s.seq;
+        v.source_t_ns = x.s.t_ns;
+        self.emit(Out::Velocity(v));
+        self.maybe_calibration(&st, x.t_us);
+    }
+
+    fn maybe_calibration(&mut self, st: &NavigatorState, t_us: i64) {
+        let vals = st.cal.as_array();
+        let since = self.last_cal_us.map_or(i64::MAX, |l| t_us - l);
+        let moved = vals
+            .iter()
+            .zip(&self.last_cal_values)
+            .zip(&st.cal_sigma)
+            .any(|((v, l), s)| (v - l).abs() > 0.1 * s);
+        if since >= 1_000_000 || (moved && since >= 100_000) {
+            self.last_cal_us = Some(t_us);
+            self.last_cal_values = vals;
+            let m = msgs::calibration_msg(
+                st,
+                self.model == LdvModelKind::CarrierCentre,
+                self.from_file,
+                self.saved_generation,
+                self.save_failed,
+                t_us.max(0) as u64,
+            );
+            self.emit(Out::Calibration(m));
+        }
+    }
+
+    fn emit(&mut self, o: Out) {
+        // The shell drains after every push; a full queue means it did not.
+        if self.out.len() == self.out.capacity() {
+            self.out.pop_front();
+        }
+        self.out.push_back(o);
+    }
+
+    /// Next message to publish.
+    pub fn pop_output(&mut self) -> Option<Out> {
+        self.out.pop_front()
+    }
+
+    /// The navigator's state (None while waiting for the vehicle to stand still).
+    pub fn state(&self) -> Option<NavigatorState> {
+        self.nav.as_ref().map(|n| n.state())
+    }
+
+    /// Phase for the status message.
+    pub fn phase(&self) -> Option<Phase> {
+        self.nav.as_ref().map(|n| n.state().phase)
+    }
+
+    /// The filter's model.
+    pub fn model(&self) -> LdvModelKind {
+        self.model
+    }
+
+    /// Merger counters.
+    pub fn merge_counters(&self) -> crate::reorder::MergeCounters {
+        self.merger.counters
+    }
+
+    /// Alarms active now (the input-dropped bit is the shell's).
+    pub fn alarms(&self) -> u32 {
+        let mut a = 0;
+        if self.imu_lost {
+            a |= alarms::IMU_LOST;
+        }
+        if self.ldv_lost {
+            a |= alarms::LDV_LOST;
+        }
+        if self.save_failed {
+            a |= alarms::CALIBRATION_SAVE_FAILED;
+        }
+        // Both streams live but their times a second apart: the device
+        // clocks are not on one time base (docs/services.md, "Time base").
+        if !self.imu_lost
+            && !self.ldv_lost
+            && self.newest_imu_us > i64::MIN
+            && self.newest_ldv_us > i64::MIN
+            && (self.newest_imu_us - self.newest_ldv_us).abs() > 1_000_000
+        {
+            a |= alarms::CLOCK_MISMATCH;
+        }
+        a
+    }
+
+    /// Mean NIS of the updates since the last call (NaN if none).
+    pub fn take_mean_nis(&mut self) -> f64 {
+        let m = if self.nis_n == 0 {
+            f64::NAN
+        } else {
+            self.nis_sum / self.nis_n as f64
+        };
+        self.nis_sum = 0.0;
+        self.nis_n = 0;
+        m
+    }
+
+    /// True once the filter has started from a loaded calibration.
+    pub fn from_file(&self) -> bool {
+        self.from_file
+    }
+}

@@ -1,0 +1,166 @@
+//! The engine on a simulated drive: it waits for the vehicle to stand, aligns,
+//! calibrates (estimates inside 3 sigma of the simulator's truth), publishes
+//! one velocity message per used reading, and gives byte-identical output
+//! whether the LDV arrives promptly or 12 ms late with jittered IMU arrivals.
+use fusiond::config::FusionConfig;
+use fusiond::engine::{Fusion, Out};
+use ldvnav_types::{imu_flags, ldv_flags, ImuSample, LdvSample, SCHEMA_VERSION};
+use nav_sim::{drives, simulate, Recording, SimConfig};
+
+const T0_US: u64 = 5_000_000;
+
+fn config(static_s: f64) -> FusionConfig {
+    FusionConfig::from_toml(&format!(
+        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = {static_s}\n"
+    ))
+    .unwrap()
+}
+
+fn samples(rec: &Recording) -> (Vec<ImuSample>, Vec<LdvSample>) {
+    let imu = rec
+        .imu
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let dev = T0_US + (s.t_s * 1e6).round() as u64;
+            ImuSample {
+                schema: SCHEMA_VERSION,
+                flags: imu_flags::VALID,
+                seq: k as u64,
+                t_ns: dev * 1000,
+                device_t_us: dev,
+                device_counter: k as u32,
+                reserved: 0,
+                dt_s: s.dt_s,
+                d_theta_rad: [s.d_theta_b[0], s.d_theta_b[1], s.d_theta_b[2]],
+                d_v_mps: [s.d_v_b[0], s.d_v_b[1], s.d_v_b[2]],
+            }
+        })
+        .collect();
+    let ldv = rec
+        .ldv
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let dev = T0_US + (l.t_s * 1e6).round() as u64;
+            LdvSample {
+                schema: SCHEMA_VERSION,
+                flags: ldv_flags::VALID,
+                seq: k as u64,
+                t_ns: dev * 1000,
+                device_t_us: dev,
+                device_counter: k as u32,
+                device_status: 0,
+                speed_mps: l.speed_mps,
+            }
+        })
+        .collect();
+    (imu, ldv)
+}
+
+/// Feed with arrival time = sample time + latency (IMU jitter by index).
+fn run(cfg: &FusionConfig, imu: &[ImuSample], ldv: &[LdvSample], ldv_lat_us: u64) -> Vec<Out> {
+    let mut ev: Vec<(u64, bool, usize)> = imu
+        .iter()
+        .enumerate()
+        .map(|(k, s)| (s.device_t_us + 300 + (k as u64 * 7919) % 1500, true, k))
+        .chain(
+            ldv.iter()
+                .enumerate()
+                .map(|(k, s)| (s.device_t_us + ldv_lat_us, false, k)),
+        )
+        .collect();
+    ev.sort();
+    let mut f = Fusion::new(cfg, None).unwrap();
+    let mut out = Vec::new();
+    for (arr, is_imu, k) in ev {
+        if is_imu {
+            f.push_imu(&imu[k], arr * 1000);
+        } else {
+            f.push_ldv(&ldv[k], arr * 1000);
+        }
+        while let Some(o) = f.pop_output() {
+            out.push(o);
+        }
+    }
+    assert_eq!(f.merge_counters().ldv_late, 0, "{:?}", f.merge_counters());
+    assert_eq!(f.counters.align_restarts, 0);
+    out
+}
+
+#[test]
+fn engine_calibrates_and_is_independent_of_arrival_order() {
+    let rec = simulate(&drives::short_drive(60.0, 30.0), &SimConfig::paper(2));
+    let (imu, ldv) = samples(&rec);
+    let cfg = config(55.0);
+    let prompt = run(&cfg, &imu, &ldv, 200);
+    let late = run(&cfg, &imu, &ldv, 12_000);
+    // Compared as text: shortest round-trip floats, and NaN (no sigma yet) equals NaN.
+    let txt = |o: &Out| format!("{o:?}");
+    if let Some(i) = (0..prompt.len().min(late.len())).find(|&i| txt(&prompt[i]) != txt(&late[i])) {
+        panic!("outputs differ at {i}: {:?}\nvs {:?}", prompt[i], late[i]);
+    }
+    assert_eq!(prompt.len(), late.len());
+
+    let navs = prompt.iter().filter(|o| matches!(o, Out::Nav(_))).count();
+    let vels: Vec<_> = prompt
+        .iter()
+        .filter_map(|o| {
+            if let Out::Velocity(v) = o {
+                Some(*v)
+            } else {
+                None
+            }
+        })
+        .collect();
+    let cal = prompt
+        .iter()
+        .rev()
+        .find_map(|o| {
+            if let Out::Calibration(c) = o {
+                Some(*c)
+            } else {
+                None
+            }
+        })
+        .expect("calibration published");
+    // Navigation starts after the 0.5 s stationarity window: every later epoch is published.
+    assert!(
+        navs as f64 >= imu.len() as f64 - 0.6 * 200.0,
+        "{navs} of {}",
+        imu.len()
+    );
+    // One velocity message per LDV reading after the alignment.
+    let after = ldv
+        .iter()
+        .filter(|l| l.device_t_us - T0_US > 56_000_000)
+        .count();
+    assert!(
+        vels.len() >= after && vels.len() <= after + 200,
+        "{} vs {after}",
+        vels.len()
+    );
+    let truth = [
+        rec.config.ldv.phi_x,
+        rec.config.ldv.phi_z,
+        rec.config.ldv.dk,
+        rec.config.l_bg_m[0],
+        rec.config.l_bg_m[1],
+        rec.config.l_bg_m[2],
+        rec.config.l_mg_m[0],
+        rec.config.l_mg_m[2],
+    ];
+    for i in 0..8 {
+        let e = (cal.values[i] - truth[i]) / cal.sigma[i];
+        println!(
+            "param {i}: {:+.6} true {:+.6} sigma {:.2e} ({e:+.2} sigma)",
+            cal.values[i], truth[i], cal.sigma[i]
+        );
+        assert!(e.abs() < 3.0, "parameter {i} off by {e:.2} sigma");
+    }
+    println!(
+        "{navs} nav, {} velocity, updates {}",
+        vels.len(),
+        cal.updates
+    );
+}
