@@ -1,4 +1,4 @@
-//! Shared shell of the ldv-nav driver processes: the iceoryx2 node (with a
+//! Shared shell of every ldv-nav process: the iceoryx2 node (with a
 //! configurable prefix so test runs cannot see each other), a publisher that
 //! numbers samples and wakes subscribers through an event service, and the
 //! CLOCK_MONOTONIC reception clock.
@@ -9,7 +9,9 @@ use iceoryx2::port::update_connections::UpdateConnections;
 use iceoryx2::prelude::*;
 use thiserror::Error;
 
+mod daemon;
 mod sub;
+pub use daemon::{init_logging, SystemdNotifier};
 pub use sub::{EventSubscriber, SeqTracker, SeqVerdict, Sequenced};
 
 /// Errors of the IPC shell; each names what failed.
@@ -42,6 +44,9 @@ pub struct IpcSettings {
     pub node_name: String,
     /// iceoryx2 resource prefix (default `iox2_`); tests give every run its own.
     pub prefix: String,
+    /// iceoryx2 root directory (its node and service files); None: iceoryx2's
+    /// default `/tmp/iceoryx2`, which breaks under systemd's `PrivateTmp`.
+    pub root: Option<String>,
 }
 
 impl IpcSettings {
@@ -50,6 +55,9 @@ impl IpcSettings {
         Self {
             node_name: node_name.into(),
             prefix: std::env::var("LDVNAV_IPC_PREFIX").unwrap_or_else(|_| "iox2_".into()),
+            root: std::env::var("LDVNAV_IPC_ROOT")
+                .ok()
+                .filter(|r| !r.is_empty()),
         }
     }
 }
@@ -61,6 +69,13 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
         field: "ipc.prefix",
         reason: format!("{e:?}"),
     })?;
+    if let Some(root) = &s.root {
+        let p = iceoryx2::prelude::Path::new(root.as_bytes()).map_err(|e| IpcError::Config {
+            field: "ipc.root (LDVNAV_IPC_ROOT)",
+            reason: format!("{root}: {e:?}"),
+        })?;
+        config.global.set_root_path(&p);
+    }
     let name = NodeName::new(&s.node_name).map_err(|e| IpcError::Config {
         field: "ipc.node_name",
         reason: format!("{e:?}"),

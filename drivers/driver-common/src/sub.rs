@@ -6,6 +6,7 @@ use crate::{open_pubsub, IpcError, SUBSCRIBER_BUFFER};
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
+use std::cell::Cell;
 
 /// What one sequence number says about the stream.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,8 +89,7 @@ pub struct EventSubscriber<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> {
     name: String,
     sub: Subscriber<ipc::Service, T, ()>,
     listener: Listener<ipc::Service>,
-    /// Loss accounting of this subscription.
-    pub seq: SeqTracker,
+    seq: Cell<SeqTracker>,
 }
 
 impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscriber<T> {
@@ -116,7 +116,7 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscr
             name: service.into(),
             sub,
             listener,
-            seq: SeqTracker::default(),
+            seq: Cell::new(SeqTracker::default()),
         })
     }
 
@@ -131,7 +131,8 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscr
     }
 
     /// The next sample that is not a duplicate, copied out of shared memory.
-    pub fn receive(&mut self) -> Result<Option<T>, IpcError> {
+    /// (`&self`, so the listener can stay attached to a WaitSet meanwhile.)
+    pub fn receive(&self) -> Result<Option<T>, IpcError> {
         loop {
             let Some(s) = self
                 .sub
@@ -141,10 +142,18 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscr
                 return Ok(None);
             };
             let v = *s;
-            if self.seq.observe(v.seq()) != SeqVerdict::Duplicate {
+            let mut t = self.seq.get();
+            let verdict = t.observe(v.seq());
+            self.seq.set(t);
+            if verdict != SeqVerdict::Duplicate {
                 return Ok(Some(v));
             }
         }
+    }
+
+    /// Loss accounting of this subscription.
+    pub fn seq(&self) -> SeqTracker {
+        self.seq.get()
     }
 
     /// Service name.

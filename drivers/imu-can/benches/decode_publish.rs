@@ -29,6 +29,7 @@ fn bench(c: &mut Criterion) {
     let s = IpcSettings {
         node_name: "bench".into(),
         prefix: "ldvb_imu_".into(),
+        root: None,
     };
     let nd = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&nd, service::IMU).unwrap();

@@ -50,6 +50,7 @@ fn driver_process_publishes_every_sample_in_order() {
     let me = node(&IpcSettings {
         node_name: "test-subscriber".into(),
         prefix: prefix.clone(),
+        root: None,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

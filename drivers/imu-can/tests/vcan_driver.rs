@@ -59,6 +59,7 @@ fn driver_process_reads_canplayer_on_vcan() {
     let me = node(&IpcSettings {
         node_name: "vm-sub".into(),
         prefix: prefix.into(),
+        root: None,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

@@ -81,6 +81,7 @@ fn live_serial_port_through_a_pty() {
     let me = node(&IpcSettings {
         node_name: "test-sub".into(),
         prefix: prefix.clone(),
+        root: None,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();
@@ -137,6 +138,7 @@ fn replay_of_a_capture() {
     let me = node(&IpcSettings {
         node_name: "test-sub".into(),
         prefix: prefix.clone(),
+        root: None,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();

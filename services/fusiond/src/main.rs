@@ -1,1 +1,283 @@
-fn main() {}
+//! `fusiond`: subscribes to the IMU and LDV over iceoryx2, sleeps on a
+//! WaitSet, runs [`fusiond::engine::Fusion`] and publishes velocity,
+//! navigation state, calibration and status. Loads the saved calibration as
+//! the prior and saves it on a period and at shutdown (docs/services.md).
+use anyhow::{Context, Result};
+use clap::Parser;
+use driver_common::{
+    init_logging, monotonic_ns, node, EventPublisher, EventSubscriber, IpcSettings, SystemdNotifier,
+};
+use fusiond::config::FusionConfig;
+use fusiond::engine::{Fusion, Out};
+use fusiond::persist::{self, Loaded};
+use iceoryx2::prelude::*;
+use iceoryx2::waitset::WaitSetRunResult;
+use ldvnav_types::{
+    alarms, service, CalibrationMsg, FusionStatus, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
+    SCHEMA_VERSION,
+};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(name = "fusiond", version, about = "ldv-nav fusion daemon")]
+struct Cli {
+    /// TOML configuration (docs/services.md).
+    #[arg(long)]
+    config: PathBuf,
+    /// Calibration file; overrides `calibration.path` of the configuration.
+    #[arg(long)]
+    calibration: Option<PathBuf>,
+}
+
+struct Publishers {
+    nav: EventPublisher<NavStateMsg>,
+    vel: EventPublisher<VelocityMsg>,
+    cal: EventPublisher<CalibrationMsg>,
+    status: EventPublisher<FusionStatus>,
+}
+
+impl Publishers {
+    fn publish(&mut self, o: Out) -> Result<()> {
+        let now = monotonic_ns();
+        match o {
+            Out::Nav(m) => self.nav.publish(|seq| NavStateMsg {
+                seq,
+                t_ns: now,
+                ..m
+            })?,
+            Out::Velocity(m) => self.vel.publish(|seq| VelocityMsg {
+                seq,
+                t_ns: now,
+                ..m
+            })?,
+            Out::Calibration(m) => self.cal.publish(|seq| CalibrationMsg {
+                seq,
+                t_ns: now,
+                ..m
+            })?,
+        }
+        Ok(())
+    }
+
+    fn update_connections(&self) {
+        self.nav.update_connections();
+        self.vel.update_connections();
+        self.cal.update_connections();
+        self.status.update_connections();
+    }
+}
+
+/// Save the calibration if the filter is navigating; returns whether it saved.
+fn save(engine: &mut Fusion, path: &std::path::Path) -> bool {
+    if path.as_os_str().is_empty() {
+        return false;
+    }
+    let Some(st) = engine.state() else {
+        return false;
+    };
+    if st.phase != nav_core::Phase::Navigating || !st.cal.is_finite() {
+        return false;
+    }
+    let gen = engine.saved_generation + 1;
+    let c = persist::to_stored(&st, engine.model(), gen);
+    match nav_io::store::save(path, &c) {
+        Ok(()) => {
+            engine.saved_generation = gen;
+            engine.save_failed = false;
+            true
+        }
+        Err(e) => {
+            if !engine.save_failed {
+                tracing::error!("saving the calibration: {e}");
+            }
+            engine.save_failed = true;
+            false
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<()> {
+    let text = std::fs::read_to_string(&cli.config)
+        .with_context(|| format!("reading {}", cli.config.display()))?;
+    let mut cfg = FusionConfig::from_toml(&text)
+        .with_context(|| format!("{}: invalid configuration", cli.config.display()))?;
+    if let Some(p) = &cli.calibration {
+        cfg.calibration.path = p.clone();
+    }
+    let model = fusiond::config::model_kind(&cfg.filter.model)?;
+    let loaded = persist::load(&cfg.calibration.path, model);
+    let prior = match &loaded {
+        Loaded::Prior(c) => {
+            tracing::info!(
+                generation = c.generation,
+                updates = c.updates,
+                "calibration loaded from {} as the prior",
+                cfg.calibration.path.display()
+            );
+            Some(c)
+        }
+        Loaded::Missing => {
+            tracing::info!("no calibration file yet: starting from the configured prior");
+            None
+        }
+        _ => None,
+    };
+    let file_bad = matches!(loaded, Loaded::SetAside { .. });
+    let mut engine = Fusion::new(&cfg, prior)?;
+
+    let node = node(&IpcSettings::from_env("fusiond"))?;
+    let imu = EventSubscriber::<ImuSample>::new(&node, service::IMU, service::IMU_EVENT)?;
+    let ldv = EventSubscriber::<LdvSample>::new(&node, service::LDV, service::LDV_EVENT)?;
+    let mut pubs = Publishers {
+        nav: EventPublisher::new(&node, service::NAV, service::NAV_EVENT)?,
+        vel: EventPublisher::new(&node, service::VELOCITY, service::VELOCITY_EVENT)?,
+        cal: EventPublisher::new(&node, service::CALIBRATION, service::CALIBRATION_EVENT)?,
+        status: EventPublisher::new(&node, service::STATUS, service::STATUS_EVENT)?,
+    };
+    let ws = WaitSetBuilder::new()
+        .create::<ipc::Service>()
+        .map_err(|e| anyhow::anyhow!("WaitSet: {e:?}"))?;
+    let g_imu = ws
+        .attach_notification(imu.listener())
+        .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))?;
+    let g_ldv = ws
+        .attach_notification(ldv.listener())
+        .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))?;
+    let mut sd = SystemdNotifier::new();
+    sd.ready();
+    tracing::info!("fusiond running");
+
+    let start = Instant::now();
+    let mut last_status = Instant::now();
+    let mut last_save = Instant::now();
+    let mut last_counts = (0u64, 0u64);
+    let mut last_dropped = 0u64;
+    loop {
+        let r = ws.wait_and_process_once_with_timeout(
+            |id| {
+                if id.has_event_from(&g_imu) {
+                    imu.drain_events();
+                }
+                if id.has_event_from(&g_ldv) {
+                    ldv.drain_events();
+                }
+                CallbackProgression::Continue
+            },
+            Duration::from_millis(100),
+        );
+        match r {
+            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break,
+            Ok(_) => {}
+            Err(e) => {
+                tracing::error!("WaitSet: {e:?}");
+                break;
+            }
+        }
+        // Both queues drained; the engine orders them by time.
+        while let Some(s) = imu.receive()? {
+            engine.push_imu(&s, monotonic_ns());
+            while let Some(o) = engine.pop_output() {
+                pubs.publish(o)?;
+            }
+        }
+        while let Some(s) = ldv.receive()? {
+            engine.push_ldv(&s, monotonic_ns());
+            while let Some(o) = engine.pop_output() {
+                pubs.publish(o)?;
+            }
+        }
+        engine.tick(monotonic_ns());
+        while let Some(o) = engine.pop_output() {
+            pubs.publish(o)?;
+        }
+        sd.ping();
+        if last_save.elapsed().as_secs_f64() >= cfg.calibration.save_period_s {
+            last_save = Instant::now();
+            save(&mut engine, &cfg.calibration.path);
+        }
+        let dt = last_status.elapsed().as_secs_f64();
+        if dt >= 1.0 {
+            last_status = Instant::now();
+            pubs.update_connections();
+            let (si, sl) = (imu.seq(), ldv.seq());
+            let c = engine.counters;
+            let m = engine.merge_counters();
+            let st = engine.state();
+            let dropped = c.invalid
+                + m.imu_late
+                + m.ldv_late
+                + m.duplicates
+                + m.overflow
+                + si.duplicates
+                + sl.duplicates;
+            let mut a = engine.alarms();
+            if file_bad {
+                a |= alarms::CALIBRATION_FILE_BAD;
+            }
+            if dropped > last_dropped {
+                a |= alarms::INPUT_DROPPED;
+            }
+            last_dropped = dropped;
+            let counters = st.map(|s| s.counters).unwrap_or_default();
+            let status = FusionStatus {
+                schema: SCHEMA_VERSION,
+                alarms: a,
+                t_ns: monotonic_ns(),
+                phase: fusiond::msgs::phase_code(engine.phase()),
+                imu_rate_hz: (si.received - last_counts.0) as f64 / dt,
+                ldv_rate_hz: (sl.received - last_counts.1) as f64 / dt,
+                imu_received: si.received,
+                ldv_received: sl.received,
+                imu_lost: si.lost,
+                ldv_lost: sl.lost,
+                duplicates: m.duplicates + si.duplicates + sl.duplicates,
+                late: m.imu_late + m.ldv_late + counters.late,
+                invalid: c.invalid + counters.invalid,
+                imu_gaps_bridged: c.bridged,
+                updates: counters.updates,
+                gated: counters.rejected,
+                last_nis: st.map_or(f64::NAN, |s| s.last_nis),
+                mean_nis: engine.take_mean_nis(),
+                publisher_restarts: si.restarts + sl.restarts,
+                ..Default::default()
+            };
+            pubs.status.publish(|seq| FusionStatus { seq, ..status })?;
+            last_counts = (si.received, sl.received);
+            sd.status(&format!(
+                "phase {} imu {:.0} Hz ldv {:.0} Hz updates {} alarms {:#x}",
+                status.phase, status.imu_rate_hz, status.ldv_rate_hz, status.updates, a
+            ));
+        }
+    }
+    sd.stopping();
+    let saved = save(&mut engine, &cfg.calibration.path);
+    let st = engine.state();
+    let (si, sl) = (imu.seq(), ldv.seq());
+    tracing::info!(
+        saved,
+        generation = engine.saved_generation,
+        "stopped after {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+    println!(
+        "fusiond: {} IMU ({} lost), {} LDV ({} lost), {} updates, {} gated, calibration {}",
+        si.received,
+        si.lost,
+        sl.received,
+        sl.lost,
+        st.map_or(0, |s| s.counters.updates),
+        st.map_or(0, |s| s.counters.rejected),
+        if saved {
+            format!("saved (generation {})", engine.saved_generation)
+        } else {
+            "not saved".into()
+        }
+    );
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    init_logging();
+    run(&Cli::parse())
+}

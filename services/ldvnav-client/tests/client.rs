@@ -21,12 +21,14 @@ fn subscribe_latest_and_losses() {
     let s = IpcSettings {
         node_name: "client-test".into(),
         prefix: "ldvt_client_".into(),
+        root: None,
     };
     let client = Client::with_settings(&s).unwrap();
     let mut sub = client.subscribe::<LdvSample>().unwrap();
     let pn = driver_common::node(&IpcSettings {
         node_name: "client-test-pub".into(),
         prefix: "ldvt_client_".into(),
+        root: None,
     })
     .unwrap();
     let mut publ = EventPublisher::<LdvSample>::new(&pn, service::LDV, service::LDV_EVENT).unwrap();

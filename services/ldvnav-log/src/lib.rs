@@ -9,7 +9,10 @@
 //! it; a record whose checksum fails in the middle of a file is counted and
 //! skipped by its length.
 #![forbid(unsafe_code)]
-use ldvnav_types::{DriverStatus, ImuSample, LdvSample};
+use ldvnav_types::{
+    CalibrationMsg, DrMsg, DriverStatus, FusionStatus, ImuSample, LdvSample, NavStateMsg,
+    VelocityMsg,
+};
 use serde::{Deserialize, Serialize};
 use std::io::{Read, Write};
 use thiserror::Error;
@@ -57,11 +60,52 @@ pub enum Record {
     DriverStatus(DriverStatus),
     /// Messages the logger itself lost on a service (seq gap), with the service's index.
     Lost {
-        /// 0 IMU, 1 LDV, 2 driver status.
+        /// [`SERVICES`] index: 0 IMU, 1 LDV, 2 driver status, 3 velocity, 4 nav,
+        /// 5 calibration, 6 fusion status, 7 dead reckoning.
         service: u8,
         /// Samples lost.
         count: u64,
     },
+    /// From `ldvnav/velocity`.
+    Velocity(VelocityMsg),
+    /// From `ldvnav/nav`.
+    Nav(NavStateMsg),
+    /// From `ldvnav/calibration`.
+    Calibration(CalibrationMsg),
+    /// From `ldvnav/status`.
+    FusionStatus(FusionStatus),
+    /// From `ldvnav/dr`.
+    Dr(DrMsg),
+}
+
+/// Short names of the logged services, in `Record::Lost` index order (also
+/// the CSV file names of the exporter).
+pub const SERVICES: [&str; 8] = [
+    "imu",
+    "ldv",
+    "driver_status",
+    "velocity",
+    "nav",
+    "calibration",
+    "status",
+    "dr",
+];
+
+impl Record {
+    /// [`SERVICES`] index of a message record (None for `Lost`).
+    pub fn service(&self) -> Option<usize> {
+        Some(match self {
+            Record::Imu(_) => 0,
+            Record::Ldv(_) => 1,
+            Record::DriverStatus(_) => 2,
+            Record::Velocity(_) => 3,
+            Record::Nav(_) => 4,
+            Record::Calibration(_) => 5,
+            Record::FusionStatus(_) => 6,
+            Record::Dr(_) => 7,
+            Record::Lost { .. } => return None,
+        })
+    }
 }
 
 /// Writes a log. Records go through a reusable buffer (no allocation per record

@@ -92,6 +92,11 @@ impl DeadReckoner {
         }
     }
 
+    /// Replace the calibration (an online estimate that moved), keeping the variant's part.
+    pub fn set_calibration(&mut self, cal: &LdvCalibration, variant: DrVariant) {
+        self.cal = variant.applied(cal);
+    }
+
     /// Latest LDV reading (held until the next one).
     pub fn push_ldv(&mut self, speed_mps: f64) {
         if speed_mps.is_finite() {

@@ -1,0 +1,196 @@
+//! `loggerd`: subscribes to every ldv-nav service and writes them to rotating
+//! log files (`loggerd::RotatingLog`), counting what it lost by sequence number.
+use anyhow::Result;
+use clap::Parser;
+use driver_common::{
+    init_logging, monotonic_ns, node, EventSubscriber, IpcSettings, Sequenced, SystemdNotifier,
+};
+use iceoryx2::port::listener::Listener;
+use iceoryx2::prelude::*;
+use iceoryx2::waitset::WaitSetRunResult;
+use ldvnav_log::Record;
+use ldvnav_types::*;
+use loggerd::{RotateConfig, RotatingLog};
+use std::cell::Cell;
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(Parser, Debug)]
+#[command(name = "loggerd", version, about = "ldv-nav logger")]
+struct Cli {
+    /// Directory of the log files.
+    #[arg(long)]
+    dir: PathBuf,
+    /// fsync period, ms (the most a crash can lose).
+    #[arg(long, default_value_t = 1000)]
+    fsync_ms: u64,
+    /// Start a new file after this many MiB.
+    #[arg(long, default_value_t = 256)]
+    rotate_mib: u64,
+    /// Start a new file after this many seconds.
+    #[arg(long, default_value_t = 3600)]
+    rotate_s: u64,
+}
+
+/// One subscribed service.
+trait Tap {
+    fn listener(&self) -> &Listener<ipc::Service>;
+    fn drain_events(&self);
+    /// Write what is waiting; returns records written.
+    fn drain(&self, log: &mut RotatingLog) -> Result<u64>;
+    fn lost(&self) -> u64;
+    fn name(&self) -> &str;
+}
+
+struct Sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> {
+    sub: EventSubscriber<T>,
+    index: u8,
+    wrap: fn(T) -> Record,
+    reported: Cell<u64>,
+}
+
+impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub<T> {
+    fn listener(&self) -> &Listener<ipc::Service> {
+        self.sub.listener()
+    }
+    fn drain_events(&self) {
+        self.sub.drain_events()
+    }
+    fn drain(&self, log: &mut RotatingLog) -> Result<u64> {
+        let mut n = 0;
+        while let Some(m) = self.sub.receive()? {
+            let lost = self.sub.seq().lost;
+            if lost > self.reported.get() {
+                log.append(&Record::Lost {
+                    service: self.index,
+                    count: lost - self.reported.get(),
+                })?;
+                self.reported.set(lost);
+            }
+            log.append(&(self.wrap)(m))?;
+            n += 1;
+        }
+        Ok(n)
+    }
+    fn lost(&self) -> u64 {
+        self.sub.seq().lost
+    }
+    fn name(&self) -> &str {
+        self.sub.name()
+    }
+}
+
+fn sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static>(
+    node: &Node<ipc::Service>,
+    service: &str,
+    event: &str,
+    index: u8,
+    wrap: fn(T) -> Record,
+) -> Result<Box<dyn Tap>> {
+    Ok(Box::new(Sub {
+        sub: EventSubscriber::<T>::new(node, service, event)?,
+        index,
+        wrap,
+        reported: Cell::new(0),
+    }))
+}
+
+fn run(cli: &Cli) -> Result<()> {
+    let node = node(&IpcSettings::from_env("loggerd"))?;
+    use service as s;
+    let taps: Vec<Box<dyn Tap>> = vec![
+        sub::<ImuSample>(&node, s::IMU, s::IMU_EVENT, 0, Record::Imu)?,
+        sub::<LdvSample>(&node, s::LDV, s::LDV_EVENT, 1, Record::Ldv)?,
+        sub::<DriverStatus>(
+            &node,
+            s::DRIVER_STATUS,
+            s::DRIVER_STATUS_EVENT,
+            2,
+            Record::DriverStatus,
+        )?,
+        sub::<VelocityMsg>(&node, s::VELOCITY, s::VELOCITY_EVENT, 3, Record::Velocity)?,
+        sub::<NavStateMsg>(&node, s::NAV, s::NAV_EVENT, 4, Record::Nav)?,
+        sub::<CalibrationMsg>(
+            &node,
+            s::CALIBRATION,
+            s::CALIBRATION_EVENT,
+            5,
+            Record::Calibration,
+        )?,
+        sub::<FusionStatus>(&node, s::STATUS, s::STATUS_EVENT, 6, Record::FusionStatus)?,
+        sub::<DrMsg>(&node, s::DR, s::DR_EVENT, 7, Record::Dr)?,
+    ];
+    let mut log = RotatingLog::new(
+        RotateConfig {
+            dir: cli.dir.clone(),
+            fsync_period: Duration::from_millis(cli.fsync_ms),
+            max_bytes: cli.rotate_mib << 20,
+            max_age: Duration::from_secs(cli.rotate_s),
+            config_text: format!("{cli:?}"),
+        },
+        monotonic_ns(),
+    )?;
+    tracing::info!("logging to {}", log.path().display());
+    let ws = WaitSetBuilder::new()
+        .create::<ipc::Service>()
+        .map_err(|e| anyhow::anyhow!("WaitSet: {e:?}"))?;
+    let mut guards = Vec::new();
+    for t in &taps {
+        guards.push(
+            ws.attach_notification(t.listener())
+                .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))?,
+        );
+    }
+    let mut sd = SystemdNotifier::new();
+    sd.ready();
+    let tick = Duration::from_millis(cli.fsync_ms.clamp(10, 200));
+    loop {
+        let r = ws.wait_and_process_once_with_timeout(
+            |id| {
+                for (g, t) in guards.iter().zip(&taps) {
+                    if id.has_event_from(g) {
+                        t.drain_events();
+                    }
+                }
+                CallbackProgression::Continue
+            },
+            tick,
+        );
+        match r {
+            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break,
+            Ok(_) => {}
+            Err(e) => {
+                tracing::error!("WaitSet: {e:?}");
+                break;
+            }
+        }
+        for t in &taps {
+            t.drain(&mut log)?;
+        }
+        log.maintain(monotonic_ns())?;
+        sd.ping();
+    }
+    sd.stopping();
+    // What arrived before the signal is still written.
+    for t in &taps {
+        t.drain(&mut log)?;
+    }
+    log.sync()?;
+    let lost: Vec<String> = taps
+        .iter()
+        .map(|t| format!("{} {}", t.name(), t.lost()))
+        .collect();
+    println!(
+        "loggerd: {} records in {} file(s) under {}; lost: {}",
+        log.records,
+        log.files.len(),
+        cli.dir.display(),
+        lost.join(", ")
+    );
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    init_logging();
+    run(&Cli::parse())
+}
