@@ -311,6 +311,8 @@ fn run(a: &RunArgs) -> Result<()> {
     };
     sh.live_times = src.live_times();
     let mut polls = 0u64;
+    let mut sd = driver_common::SystemdNotifier::new();
+    sd.ready();
     loop {
         match src.poll() {
             SourceEvent::Frame(f) => sh.frame(&f)?,
@@ -329,7 +331,9 @@ fn run(a: &RunArgs) -> Result<()> {
         }
         sh.link_errors = src.link_errors();
         sh.maybe_status(src.is_up(), false)?;
+        sd.ping();
     }
+    sd.stopping();
     sh.maybe_status(false, true)?;
     let s = sh.reasm.stats;
     tracing::info!(
@@ -351,10 +355,7 @@ fn run(a: &RunArgs) -> Result<()> {
 }
 
 fn main() -> Result<()> {
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .init();
+    driver_common::init_logging();
     match Cli::parse().cmd {
         Cmd::Run(a) => run(&a),
         Cmd::Encode(a) => encode(&a),

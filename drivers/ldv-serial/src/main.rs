@@ -261,6 +261,8 @@ fn run(a: &RunArgs) -> Result<()> {
     };
     let mut buf = vec![0u8; 4096];
     let mut polls = 0u64;
+    let mut sd = driver_common::SystemdNotifier::new();
+    sd.ready();
     loop {
         match src.poll(&mut buf) {
             ByteEvent::Bytes { n, t_ns } => {
@@ -288,7 +290,9 @@ fn run(a: &RunArgs) -> Result<()> {
         }
         sh.link_errors = src.link_errors();
         sh.maybe_status(src.is_up(), false)?;
+        sd.ping();
     }
+    sd.stopping();
     if let Some(w) = rec {
         w.finish().context("closing the capture")?;
     }
@@ -302,10 +306,7 @@ fn run(a: &RunArgs) -> Result<()> {
 }
 
 fn main() -> Result<()> {
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .init();
+    driver_common::init_logging();
     match Cli::parse().cmd {
         Cmd::Run(a) => run(&a),
         Cmd::Encode(a) => encode(&a),

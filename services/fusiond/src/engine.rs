@@ -132,10 +132,10 @@ impl Fusion {
                 ..StationaryConfig::default()
             }),
             merger: Merger::new(MergeConfig {
-                window_us: ms(t.reorder_window_ms),
+                window_ns: (t.reorder_window_ms * 1e6) as u64,
                 ldv_min_interval_us: ms(t.ldv_min_interval_ms),
-                imu_capacity: 256,
-                ldv_capacity: 128,
+                imu_capacity: 2048,
+                ldv_capacity: 1024,
             }),
             t0_us: None,
             last_pushed_us: None,
@@ -184,8 +184,8 @@ impl Fusion {
         let t0 = *self.t0_us.get_or_insert(s.device_t_us);
         let t_us = s.device_t_us as i64 - t0 as i64;
         self.newest_imu_us = self.newest_imu_us.max(t_us);
-        self.merger.push_imu(ImuIn { t_us, s: *s });
-        self.process();
+        self.merger.push_imu(ImuIn { t_us, s: *s }, now_ns);
+        self.process(now_ns);
     }
 
     /// Offer an LDV reading received at `now_ns`.
@@ -207,7 +207,7 @@ impl Fusion {
         let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
         self.newest_ldv_us = self.newest_ldv_us.max(t_us);
         self.merger.push_ldv(LdvIn { t_us, s: *s });
-        self.process();
+        self.process(now_ns);
     }
 
     /// Housekeeping at `now_ns`: stream timeouts (degraded modes).
@@ -225,11 +225,11 @@ impl Fusion {
         }
         self.ldv_lost = ldv_lost;
         self.merger.set_ldv_down(ldv_lost);
-        self.process();
+        self.process(now_ns);
     }
 
-    fn process(&mut self) {
-        while let Some(r) = self.merger.pop() {
+    fn process(&mut self, now_ns: u64) {
+        while let Some(r) = self.merger.pop(now_ns) {
             match r {
                 Released::Imu(x) => self.step_imu(&x),
                 Released::Ldv(x) => self.step_ldv(&x),
@@ -285,7 +285,7 @@ impl Fusion {
         let aligning = self
             .nav
             .as_ref()
-            .is_none_or(|n| n.state().phase != Phase::Navigating);
+            .is_none_or(|n| n.phase() != Phase::Navigating);
         if aligning {
             self.det.push_imu(&inc);
             if self.nav.is_some() && !self.det.is_stationary() {
@@ -334,7 +334,7 @@ impl Fusion {
         let navigating = self
             .nav
             .as_ref()
-            .is_some_and(|n| n.state().phase == Phase::Navigating);
+            .is_some_and(|n| n.phase() == Phase::Navigating);
         if !navigating {
             self.det.push_speed(speed);
             return;
@@ -408,7 +408,7 @@ impl Fusion {
 
     /// Phase for the status message.
     pub fn phase(&self) -> Option<Phase> {
-        self.nav.as_ref().map(|n| n.state().phase)
+        self.nav.as_ref().map(|n| n.phase())
     }
 
     /// The filter's model.

@@ -7,7 +7,8 @@
 //! - IMU epoch `t_k` is released once no LDV reading with time `<= t_k` can
 //!   still come: the newest LDV time seen plus the smallest LDV interval is
 //!   past `t_k`; or the LDV stream is down; or the epoch has waited the
-//!   reorder window (newest IMU time `- t_k >= window`).
+//!   reorder window since it *arrived* (reception time, so the bound holds
+//!   in a live system and in an accelerated replay alike).
 //! - LDV reading `t_l` is released right after the IMU epoch covering it.
 //! - A sample older than what was already released is *late*: counted and
 //!   dropped, never inserted into history. A sample with the time of one
@@ -25,8 +26,8 @@ pub trait Timed: Copy {
 /// Merger settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MergeConfig {
-    /// Longest an IMU epoch waits for the LDV, µs of sensor time.
-    pub window_us: i64,
+    /// Longest an IMU epoch waits for the LDV, ns of reception time.
+    pub window_ns: u64,
     /// Smallest interval between two LDV readings, µs (half the period is safe).
     pub ldv_min_interval_us: i64,
     /// IMU queue capacity.
@@ -61,7 +62,7 @@ pub enum Released<I, L> {
 #[derive(Debug)]
 pub struct Merger<I: Timed, L: Timed> {
     cfg: MergeConfig,
-    imu: VecDeque<I>,
+    imu: VecDeque<Held<I>>,
     ldv: VecDeque<L>,
     newest_ldv_us: Option<i64>,
     /// Times of the last two released IMU epochs (previous, last).
@@ -69,6 +70,19 @@ pub struct Merger<I: Timed, L: Timed> {
     ldv_down: bool,
     /// Counters.
     pub counters: MergeCounters,
+}
+
+/// An IMU epoch with its arrival time.
+#[derive(Debug, Clone, Copy)]
+struct Held<I> {
+    x: I,
+    arrival_ns: u64,
+}
+
+impl<I: Timed> Timed for Held<I> {
+    fn t_us(&self) -> i64 {
+        self.x.t_us()
+    }
 }
 
 /// Insert `x` keeping `q` sorted by time; false if its time is already there.
@@ -112,8 +126,8 @@ impl<I: Timed, L: Timed> Merger<I, L> {
         self.released_imu = (None, None);
     }
 
-    /// Offer an IMU epoch.
-    pub fn push_imu(&mut self, s: I) {
+    /// Offer an IMU epoch that arrived at `now_ns`.
+    pub fn push_imu(&mut self, s: I, now_ns: u64) {
         let t = s.t_us();
         if self.released_imu.1.is_some_and(|r| t <= r) {
             if self.released_imu.1 == Some(t) {
@@ -123,7 +137,13 @@ impl<I: Timed, L: Timed> Merger<I, L> {
             }
             return;
         }
-        if !insert_sorted(&mut self.imu, s) {
+        if !insert_sorted(
+            &mut self.imu,
+            Held {
+                x: s,
+                arrival_ns: now_ns,
+            },
+        ) {
             self.counters.duplicates += 1;
         }
     }
@@ -147,34 +167,33 @@ impl<I: Timed, L: Timed> Merger<I, L> {
         self.newest_ldv_us = Some(self.newest_ldv_us.map_or(t, |n| n.max(t)));
     }
 
-    /// The next input to process, if its turn has come.
-    pub fn pop(&mut self) -> Option<Released<I, L>> {
+    /// The next input to process at `now_ns`, if its turn has come.
+    pub fn pop(&mut self, now_ns: u64) -> Option<Released<I, L>> {
         // An LDV reading covered by the last released epoch goes first.
         if let (Some(l), Some(last)) = (self.ldv.front(), self.released_imu.1) {
             if l.t_us() <= last {
                 let l = self.ldv.pop_front()?;
                 if self.released_imu.0.is_some_and(|p| l.t_us() <= p) {
                     self.counters.ldv_late += 1;
-                    return self.pop();
+                    return self.pop(now_ns);
                 }
                 return Some(Released::Ldv(l));
             }
         }
         let head = *self.imu.front()?;
         let t = head.t_us();
-        let newest_imu = self.imu.back().map_or(t, |b| b.t_us());
         let full = self.imu.len() > self.cfg.imu_capacity;
         let ldv_past = self
             .newest_ldv_us
             .is_some_and(|n| n + self.cfg.ldv_min_interval_us > t);
-        let waited = newest_imu - t >= self.cfg.window_us;
+        let waited = now_ns.saturating_sub(head.arrival_ns) >= self.cfg.window_ns;
         if self.ldv_down || ldv_past || waited || full {
             if full && !(self.ldv_down || ldv_past || waited) {
                 self.counters.overflow += 1;
             }
             self.imu.pop_front();
             self.released_imu = (self.released_imu.1, Some(t));
-            return Some(Released::Imu(head));
+            return Some(Released::Imu(head.x));
         }
         None
     }

@@ -12,15 +12,15 @@ impl Timed for S {
 
 fn cfg() -> MergeConfig {
     MergeConfig {
-        window_us: 50_000,
+        window_ns: 50_000_000,
         ldv_min_interval_us: 5_000,
         imu_capacity: 64,
         ldv_capacity: 32,
     }
 }
 
-fn drain(m: &mut Merger<S, S>, out: &mut Vec<(char, i64)>) {
-    while let Some(r) = m.pop() {
+fn drain(m: &mut Merger<S, S>, now_ns: u64, out: &mut Vec<(char, i64)>) {
+    while let Some(r) = m.pop(now_ns) {
         out.push(match r {
             Released::Imu(s) => ('i', s.0),
             Released::Ldv(s) => ('l', s.0),
@@ -70,10 +70,10 @@ fn ldv_arriving_late_within_the_window_is_still_used_in_order() {
             }
             m.push_ldv(S(tl));
             ldv_due.remove(0);
-            drain(&mut m, &mut out);
+            drain(&mut m, arr as u64 * 1000, &mut out);
         }
-        m.push_imu(S(t));
-        drain(&mut m, &mut out);
+        m.push_imu(S(t), t as u64 * 1000);
+        drain(&mut m, t as u64 * 1000, &mut out);
     }
     check_order(&out);
     let used = out.iter().filter(|x| x.0 == 'l').count();
@@ -87,15 +87,15 @@ fn late_and_duplicate_samples_are_counted_and_dropped() {
     let mut out = Vec::new();
     m.set_ldv_down(true);
     for t in [0, 5_000, 10_000] {
-        m.push_imu(S(t));
+        m.push_imu(S(t), 0);
     }
-    drain(&mut m, &mut out);
-    m.push_imu(S(5_000)); // older than released: late
-    m.push_imu(S(10_000)); // same as released: duplicate
+    drain(&mut m, 0, &mut out);
+    m.push_imu(S(5_000), 0); // older than released: late
+    m.push_imu(S(10_000), 0); // same as released: duplicate
     m.push_ldv(S(1_000)); // before the previous epoch (5000): late
-    m.push_imu(S(15_000));
-    m.push_imu(S(15_000)); // duplicate while held? released at once (LDV down)
-    drain(&mut m, &mut out);
+    m.push_imu(S(15_000), 0);
+    m.push_imu(S(15_000), 0); // held or released: a duplicate either way
+    drain(&mut m, 0, &mut out);
     check_order(&out);
     assert_eq!(out.iter().filter(|x| x.0 == 'i').count(), 4);
     assert_eq!(m.counters.imu_late, 1);
@@ -109,10 +109,11 @@ fn imu_waits_at_most_the_window_when_the_ldv_stalls() {
     let mut out = Vec::new();
     m.push_ldv(S(0));
     for k in 0..30 {
-        m.push_imu(S(k * 5_000));
-        drain(&mut m, &mut out);
+        let now = k as u64 * 5_000_000;
+        m.push_imu(S(k * 5_000), now);
+        drain(&mut m, now, &mut out);
     }
-    // Newest IMU is 145 ms: everything up to 95 ms has waited 50 ms.
+    // The last arrived at 145 ms: everything that arrived by 95 ms has waited 50 ms.
     let released: Vec<i64> = out.iter().filter(|x| x.0 == 'i').map(|x| x.1).collect();
     assert_eq!(released.last(), Some(&95_000));
     check_order(&out);
@@ -134,9 +135,10 @@ proptest::proptest! {
         events.sort();
         let mut m = Merger::new(cfg());
         let mut out = Vec::new();
-        for (_, k, t) in events {
-            if k == 'i' { m.push_imu(S(t)) } else { m.push_ldv(S(t)) }
-            drain(&mut m, &mut out);
+        for (arr, k, t) in events {
+            let now = arr as u64 * 1000;
+            if k == 'i' { m.push_imu(S(t), now) } else { m.push_ldv(S(t)) }
+            drain(&mut m, now, &mut out);
         }
         check_order(&out);
         let c = m.counters;

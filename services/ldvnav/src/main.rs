@@ -7,6 +7,7 @@ mod cmd_demo;
 mod cmd_simulate;
 mod drive;
 mod plots;
+mod report;
 mod run;
 mod site;
 

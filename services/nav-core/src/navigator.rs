@@ -362,6 +362,15 @@ impl Navigator {
         a.w_prev_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
     }
 
+    /// Current phase (cheaper than [`Navigator::state`]).
+    pub fn phase(&self) -> Phase {
+        if self.aided.is_some() {
+            Phase::Navigating
+        } else {
+            self.ins.state().phase
+        }
+    }
+
     /// The full covariance (None during alignment).
     pub fn covariance(&self) -> Option<&crate::ldv_filter::PMat> {
         self.aided.as_ref().map(|a| a.filt.covariance())

@@ -1,0 +1,245 @@
+//! Running the ldv-nav processes as one system, as the demo and the
+//! whole-system tests do: find (or build) the binaries, start each with the
+//! system's iceoryx2 prefix, wait for its sd_notify `READY=1` on a socket of
+//! our own (the same protocol systemd uses), stop with SIGTERM, collect
+//! each process's stdout/stderr in the work directory.
+use anyhow::{bail, Context, Result};
+use std::ffi::OsStr;
+use std::os::unix::net::UnixDatagram;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::{Duration, Instant};
+
+/// The process binaries of the system.
+pub const BINARIES: [&str; 5] = [
+    "imu-can-driver",
+    "ldv-serial-driver",
+    "fusiond",
+    "deadreckond",
+    "loggerd",
+];
+const PACKAGES: [&str; 5] = ["imu-can", "ldv-serial", "fusiond", "deadreckond", "loggerd"];
+
+/// Where the binaries are.
+#[derive(Debug, Clone)]
+pub struct Bins {
+    dir: PathBuf,
+}
+
+impl Bins {
+    /// Next to this executable (or its parent, for test binaries in `deps/`);
+    /// if missing, built with the cargo that built us, in the same profile.
+    pub fn locate() -> Result<Self> {
+        let exe = std::env::current_exe().context("current executable")?;
+        let dirs: Vec<PathBuf> = exe
+            .ancestors()
+            .skip(1)
+            .take(2)
+            .map(Path::to_path_buf)
+            .collect();
+        let found = |d: &Path| BINARIES.iter().all(|b| d.join(b).is_file());
+        if let Some(d) = dirs.iter().find(|d| found(d)) {
+            return Ok(Self { dir: d.clone() });
+        }
+        // target/<profile>/ldvnav or target/<profile>/deps/test-binary.
+        let profile_dir = dirs
+            .iter()
+            .find(|d| d.file_name() != Some(OsStr::new("deps")))
+            .context("no target directory")?
+            .clone();
+        let profile = profile_dir
+            .file_name()
+            .and_then(|n| n.to_str())
+            .map(|p| if p == "debug" { "dev" } else { p })
+            .context("profile directory name")?
+            .to_string();
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        eprintln!("building the system's processes ({profile} profile) ...");
+        let mut cmd = Command::new(&cargo);
+        cmd.args(["build", "--profile", &profile, "--bins"]);
+        for p in PACKAGES {
+            cmd.args(["-p", p]);
+        }
+        if let Some(target) = profile_dir.parent() {
+            cmd.arg("--target-dir").arg(target);
+        }
+        let st = cmd.status().with_context(|| format!("running {cargo}"))?;
+        if !st.success() || !found(&profile_dir) {
+            bail!(
+                "the process binaries are missing from {}; build them with `cargo build --release --workspace --bins`",
+                profile_dir.display()
+            );
+        }
+        Ok(Self { dir: profile_dir })
+    }
+
+    /// Path of one binary.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+}
+
+struct Proc {
+    name: String,
+    child: Child,
+}
+
+/// A running system.
+pub struct System {
+    bins: Bins,
+    work: PathBuf,
+    prefix: String,
+    ready: mpsc::Receiver<()>,
+    stop: Arc<AtomicBool>,
+    reader: Option<std::thread::JoinHandle<()>>,
+    notify_path: PathBuf,
+    procs: Vec<Proc>,
+}
+
+/// Read the notification socket all the time, as systemd does: a datagram
+/// socket nobody reads fills (10 datagrams here) and then blocks the
+/// senders' sd_notify calls.
+fn read_notifications(sock: UnixDatagram, tx: mpsc::Sender<()>, stop: Arc<AtomicBool>) {
+    let mut buf = [0u8; 4096];
+    while !stop.load(Ordering::Relaxed) {
+        if let Ok(n) = sock.recv(&mut buf) {
+            if String::from_utf8_lossy(&buf[..n])
+                .lines()
+                .any(|l| l == "READY=1")
+            {
+                let _ = tx.send(());
+            }
+        }
+    }
+}
+
+impl System {
+    /// A system under iceoryx2 prefix `prefix`, files in `work`.
+    pub fn new(bins: Bins, work: &Path, prefix: &str) -> Result<Self> {
+        std::fs::create_dir_all(work).with_context(|| format!("creating {}", work.display()))?;
+        let notify_path = work.join("notify.sock");
+        let _ = std::fs::remove_file(&notify_path);
+        let notify = UnixDatagram::bind(&notify_path)
+            .with_context(|| format!("binding {}", notify_path.display()))?;
+        notify.set_read_timeout(Some(Duration::from_millis(100)))?;
+        let (tx, ready) = mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let st = stop.clone();
+        let reader = std::thread::spawn(move || read_notifications(notify, tx, st));
+        Ok(Self {
+            bins,
+            work: work.to_path_buf(),
+            prefix: prefix.into(),
+            ready,
+            stop,
+            reader: Some(reader),
+            notify_path,
+            procs: Vec::new(),
+        })
+    }
+
+    /// Start `bin` as `name` with `args`; with `ready`, wait for its `READY=1`.
+    pub fn spawn<S: AsRef<OsStr>>(
+        &mut self,
+        name: &str,
+        bin: &str,
+        args: &[S],
+        ready: bool,
+    ) -> Result<()> {
+        // Old notifications (from processes not waited for) must not count.
+        while self.ready.try_recv().is_ok() {}
+        let out = std::fs::File::create(self.work.join(format!("{name}.out")))?;
+        let err = std::fs::File::create(self.work.join(format!("{name}.err")))?;
+        let child = Command::new(self.bins.path(bin))
+            .args(args)
+            .env("LDVNAV_IPC_PREFIX", &self.prefix)
+            .env("NOTIFY_SOCKET", &self.notify_path)
+            .env_remove("JOURNAL_STREAM")
+            .stdin(Stdio::null())
+            .stdout(out)
+            .stderr(err)
+            .spawn()
+            .with_context(|| format!("starting {}", self.bins.path(bin).display()))?;
+        self.procs.push(Proc {
+            name: name.into(),
+            child,
+        });
+        if ready {
+            self.ready
+                .recv_timeout(Duration::from_secs(30))
+                .with_context(|| {
+                    format!("{name} did not report READY within 30 s (see {name}.err)")
+                })?;
+        }
+        Ok(())
+    }
+
+    fn find(&mut self, name: &str) -> Result<usize> {
+        self.procs
+            .iter()
+            .position(|p| p.name == name)
+            .with_context(|| format!("no process {name}"))
+    }
+
+    /// Wait for `name` to exit by itself.
+    pub fn wait(&mut self, name: &str, timeout: Duration) -> Result<ExitStatus> {
+        let i = self.find(name)?;
+        let t0 = Instant::now();
+        loop {
+            if let Some(st) = self.procs[i].child.try_wait()? {
+                self.procs.remove(i);
+                return Ok(st);
+            }
+            if t0.elapsed() > timeout {
+                bail!("{name} still running after {timeout:?}");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// Send `sig` to `name`.
+    pub fn signal(&mut self, name: &str, sig: nix::sys::signal::Signal) -> Result<()> {
+        let i = self.find(name)?;
+        let pid = nix::unistd::Pid::from_raw(self.procs[i].child.id() as i32);
+        nix::sys::signal::kill(pid, sig).with_context(|| format!("signalling {name}"))?;
+        Ok(())
+    }
+
+    /// SIGTERM and wait; it must exit by itself within `timeout`.
+    pub fn stop(&mut self, name: &str, timeout: Duration) -> Result<ExitStatus> {
+        self.signal(name, nix::sys::signal::Signal::SIGTERM)?;
+        self.wait(name, timeout)
+    }
+
+    /// SIGKILL (a crash) and reap.
+    pub fn kill9(&mut self, name: &str) -> Result<()> {
+        self.signal(name, nix::sys::signal::Signal::SIGKILL)?;
+        self.wait(name, Duration::from_secs(10)).map(|_| ())
+    }
+
+    /// What `name` printed on stdout.
+    pub fn stdout(&self, name: &str) -> String {
+        std::fs::read_to_string(self.work.join(format!("{name}.out"))).unwrap_or_default()
+    }
+
+    /// The work directory.
+    pub fn work(&self) -> &Path {
+        &self.work
+    }
+}
+
+impl Drop for System {
+    fn drop(&mut self) {
+        for p in &mut self.procs {
+            let _ = p.child.kill();
+            let _ = p.child.wait();
+        }
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(r) = self.reader.take() {
+            let _ = r.join();
+        }
+        let _ = std::fs::remove_file(&self.notify_path);
+    }
+}
