@@ -191,8 +191,8 @@ pub mod alarms {
     pub const CALIBRATION_FILE_BAD: u32 = 1 << 2;
     /// Saving the calibration failed.
     pub const CALIBRATION_SAVE_FAILED: u32 = 1 << 3;
-    /// The two sensors' device clocks disagree with their reception times
-    /// by more than the configured bound (clocks not synchronised).
+    /// Most LDV readings of the last report period came too late to be used:
+    /// the LDV clock offset or its latency exceeds the reorder window.
     pub const CLOCK_MISMATCH: u32 = 1 << 4;
     /// Samples were dropped in the last second (late, duplicate, invalid or overflow).
     pub const INPUT_DROPPED: u32 = 1 << 5;

@@ -91,8 +91,6 @@ pub struct Fusion {
     epochs: u64,
     last_imu_rx_ns: Option<u64>,
     last_ldv_rx_ns: Option<u64>,
-    newest_imu_us: i64,
-    newest_ldv_us: i64,
     imu_lost: bool,
     ldv_lost: bool,
     from_file: bool,
@@ -143,8 +141,6 @@ impl Fusion {
             epochs: 0,
             last_imu_rx_ns: None,
             last_ldv_rx_ns: None,
-            newest_imu_us: i64::MIN,
-            newest_ldv_us: i64::MIN,
             imu_lost: false,
             ldv_lost: false,
             from_file: prior.is_some(),
@@ -183,7 +179,6 @@ impl Fusion {
         self.counters.imu_ok += 1;
         let t0 = *self.t0_us.get_or_insert(s.device_t_us);
         let t_us = s.device_t_us as i64 - t0 as i64;
-        self.newest_imu_us = self.newest_imu_us.max(t_us);
         self.merger.push_imu(ImuIn { t_us, s: *s }, now_ns);
         self.process(now_ns);
     }
@@ -191,8 +186,12 @@ impl Fusion {
     /// Offer an LDV reading received at `now_ns`.
     pub fn push_ldv(&mut self, s: &LdvSample, now_ns: u64) {
         self.last_ldv_rx_ns = Some(now_ns);
+        // A valid reading with a low Doppler signal is a standstill reading
+        // when it is (near) zero; at speed it means the beam lost the road.
+        let low = s.flags & ldv_flags::LOW_SIGNAL != 0
+            && s.speed_mps.abs() >= self.nav_cfg.ldv.min_speed_mps;
         let ok = s.flags & ldv_flags::VALID != 0
-            && s.flags & ldv_flags::LOW_SIGNAL == 0
+            && !low
             && s.speed_mps.is_finite()
             && s.speed_mps.abs() < 100.0;
         if !ok {
@@ -205,7 +204,6 @@ impl Fusion {
         };
         self.counters.ldv_ok += 1;
         let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
-        self.newest_ldv_us = self.newest_ldv_us.max(t_us);
         self.merger.push_ldv(LdvIn { t_us, s: *s });
         self.process(now_ns);
     }
@@ -313,7 +311,10 @@ impl Fusion {
             return;
         }
         self.epochs += 1;
-        if self.epochs % u64::from(self.cfg.output.nav_divisor) == 0 {
+        if self
+            .epochs
+            .is_multiple_of(u64::from(self.cfg.output.nav_divisor))
+        {
             let st = nav.state();
             if st.phase == Phase::Navigating {
                 flags |= if self.ldv_lost {
@@ -421,7 +422,8 @@ impl Fusion {
         self.merger.counters
     }
 
-    /// Alarms active now (the input-dropped bit is the shell's).
+    /// Alarms active now (the input-dropped and clock bits are the shell's,
+    /// from counter changes over its report period).
     pub fn alarms(&self) -> u32 {
         let mut a = 0;
         if self.imu_lost {
@@ -432,16 +434,6 @@ impl Fusion {
         }
         if self.save_failed {
             a |= alarms::CALIBRATION_SAVE_FAILED;
-        }
-        // Both streams live but their times a second apart: the device
-        // clocks are not on one time base (docs/services.md, "Time base").
-        if !self.imu_lost
-            && !self.ldv_lost
-            && self.newest_imu_us > i64::MIN
-            && self.newest_ldv_us > i64::MIN
-            && (self.newest_imu_us - self.newest_ldv_us).abs() > 1_000_000
-        {
-            a |= alarms::CLOCK_MISMATCH;
         }
         a
     }

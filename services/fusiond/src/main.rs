@@ -124,7 +124,7 @@ fn run(cli: &Cli) -> Result<()> {
         _ => None,
     };
     let file_bad = matches!(loaded, Loaded::SetAside { .. });
-    let mut engine = Fusion::new(&cfg, prior)?;
+    let mut engine = Fusion::new(&cfg, prior.map(|c| &**c))?;
 
     let node = node(&IpcSettings::from_env("fusiond"))?;
     let imu = EventSubscriber::<ImuSample>::new(&node, service::IMU, service::IMU_EVENT)?;
@@ -153,6 +153,7 @@ fn run(cli: &Cli) -> Result<()> {
     let mut last_save = Instant::now();
     let mut last_counts = (0u64, 0u64);
     let mut last_dropped = 0u64;
+    let mut last_ldv_late = (0u64, 0u64);
     loop {
         let r = ws.wait_and_process_once_with_timeout(
             |id| {
@@ -219,6 +220,14 @@ fn run(cli: &Cli) -> Result<()> {
                 a |= alarms::INPUT_DROPPED;
             }
             last_dropped = dropped;
+            // Most readings of the period too late to use: the LDV's clock
+            // or latency is off (docs/services.md, "Time base").
+            let ldv_late = m.ldv_late + st.map_or(0, |s| s.counters.late);
+            let (late_d, got_d) = (ldv_late - last_ldv_late.0, sl.received - last_ldv_late.1);
+            if got_d > 0 && 2 * late_d > got_d {
+                a |= alarms::CLOCK_MISMATCH;
+            }
+            last_ldv_late = (ldv_late, sl.received);
             let counters = st.map(|s| s.counters).unwrap_or_default();
             let status = FusionStatus {
                 schema: SCHEMA_VERSION,

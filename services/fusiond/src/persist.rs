@@ -19,7 +19,7 @@ pub enum Loaded {
     /// No file yet (first start).
     Missing,
     /// A good file, now the prior.
-    Prior(StoredCalibration),
+    Prior(Box<StoredCalibration>),
     /// A bad file, moved aside; started from defaults.
     SetAside {
         /// Why it was refused.
@@ -67,7 +67,7 @@ pub fn load(path: &Path, model: LdvModelKind) -> Loaded {
     }
     let reason = match store::load(path) {
         Ok(c) => match check(&c, model) {
-            Ok(()) => return Loaded::Prior(c),
+            Ok(()) => return Loaded::Prior(Box::new(c)),
             Err(r) => format!("{}: {r}", path.display()),
         },
         Err(e) => e.to_string(),

@@ -13,6 +13,7 @@
 //! - A sample older than what was already released is *late*: counted and
 //!   dropped, never inserted into history. A sample with the time of one
 //!   already held is a *duplicate*: counted and dropped.
+//!
 //! Both queues have fixed capacity (allocated once); when full the oldest
 //! entry is released early (IMU) or dropped (LDV), counted as overflow.
 use std::collections::VecDeque;

@@ -2,6 +2,8 @@
 //! calibrates (estimates inside 3 sigma of the simulator's truth), publishes
 //! one velocity message per used reading, and gives byte-identical output
 //! whether the LDV arrives promptly or 12 ms late with jittered IMU arrivals.
+// Parameters are compared across parallel arrays (estimate, sigma, truth) by index.
+#![allow(clippy::needless_range_loop)]
 use fusiond::config::FusionConfig;
 use fusiond::engine::{Fusion, Out};
 use ldvnav_types::{imu_flags, ldv_flags, ImuSample, LdvSample, SCHEMA_VERSION};

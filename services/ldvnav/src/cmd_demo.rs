@@ -8,9 +8,9 @@
 //! dead-reckoning error are compared with the simulator's truth; the offline
 //! `calibrate` on the same files is shown beside it.
 use crate::drive::{write_recording, DriveName};
-use crate::report;
 use anyhow::{ensure, Result};
 use ldvnav::pipeline::{Bins, System};
+use ldvnav::report;
 use nav_sim::{simulate, SimConfig};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

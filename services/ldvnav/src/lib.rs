@@ -1,4 +1,6 @@
-//! Library part of the `ldvnav` tools: running the system's processes
-//! (used by `ldvnav demo` and the whole-system tests in `integration-tests/`).
+//! Library part of the `ldvnav` tools: running the system's processes and
+//! reading their log back (used by `ldvnav demo` and the whole-system tests
+//! in `integration-tests/`).
 #![forbid(unsafe_code)]
 pub mod pipeline;
+pub mod report;

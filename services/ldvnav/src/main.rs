@@ -7,7 +7,6 @@ mod cmd_demo;
 mod cmd_simulate;
 mod drive;
 mod plots;
-mod report;
 mod run;
 mod site;
 

@@ -1,0 +1,157 @@
+//! Shared set-up of the whole-system tests: a simulated drive written as CSV,
+//! encoded into the wire formats by the drivers' own encoders, and a system
+//! of real processes under an iceoryx2 prefix of its own.
+#![allow(dead_code)]
+use ldvnav::pipeline::{Bins, System};
+use nav_sim::profile::Profile;
+use nav_sim::{simulate, Recording, SimConfig};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+pub struct Drive {
+    pub rec: Recording,
+    pub candump: PathBuf,
+    pub capture: PathBuf,
+    pub config: PathBuf,
+    pub calibration: PathBuf,
+    pub log_dir: PathBuf,
+}
+
+fn s(p: &Path) -> String {
+    p.to_string_lossy().into_owned()
+}
+
+/// Simulate `profile`, write and encode it, write fusiond's configuration.
+pub fn prepare(sys: &mut System, dir: &Path, profile: &Profile, seed: u64, static_s: f64) -> Drive {
+    let cfg = SimConfig::paper(seed);
+    let rec = simulate(profile, &cfg);
+    let imu_csv = dir.join("imu.csv");
+    let ldv_csv = dir.join("ldv.csv");
+    nav_io::write_imu_csv(&imu_csv, &rec.imu).unwrap();
+    let rows: Vec<nav_io::LdvRow> = rec
+        .ldv
+        .iter()
+        .map(|l| nav_io::LdvRow {
+            t_s: l.t_s,
+            speed_mps: l.speed_mps,
+        })
+        .collect();
+    nav_io::write_ldv_csv(&ldv_csv, &rows).unwrap();
+    let candump = dir.join("imu.candump");
+    let capture = dir.join("ldv.ldvcap");
+    sys.spawn(
+        "enc-imu",
+        "imu-can-driver",
+        &["encode", "--imu", &s(&imu_csv), "--out", &s(&candump)],
+        false,
+    )
+    .unwrap();
+    sys.spawn(
+        "enc-ldv",
+        "ldv-serial-driver",
+        &["encode", "--ldv", &s(&ldv_csv), "--out", &s(&capture)],
+        false,
+    )
+    .unwrap();
+    for n in ["enc-imu", "enc-ldv"] {
+        assert!(
+            sys.wait(n, Duration::from_secs(120)).unwrap().success(),
+            "{n} failed"
+        );
+    }
+    let calibration = dir.join("calibration.json");
+    let config = dir.join("fusiond.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[site]\nlat_deg = {}\nlon_deg = {}\nh_m = {}\nstatic_s = {static_s}\n[calibration]\npath = \"{}\"\nsave_period_s = 5.0\n",
+            cfg.start.lat_rad.to_degrees(),
+            cfg.start.lon_rad.to_degrees(),
+            cfg.start.h_m,
+            s(&calibration)
+        ),
+    )
+    .unwrap();
+    Drive {
+        rec,
+        candump,
+        capture,
+        config,
+        calibration,
+        log_dir: dir.join("log"),
+    }
+}
+
+/// A system in `dir` with a prefix unique to this test run.
+pub fn system(dir: &Path, tag: &str) -> System {
+    let bins = Bins::locate().expect("process binaries");
+    System::new(
+        bins,
+        &dir.join("processes"),
+        &format!("ldvit{}{tag}_", std::process::id()),
+    )
+    .unwrap()
+}
+
+/// Start loggerd, fusiond, deadreckond (each READY), then both drivers at `speed`.
+pub fn start(sys: &mut System, d: &Drive, speed: f64) {
+    sys.spawn(
+        "loggerd",
+        "loggerd",
+        &["--dir", &s(&d.log_dir), "--fsync-ms", "200"],
+        true,
+    )
+    .unwrap();
+    sys.spawn("fusiond", "fusiond", &["--config", &s(&d.config)], true)
+        .unwrap();
+    sys.spawn(
+        "deadreckond",
+        "deadreckond",
+        &["--config", &s(&d.config)],
+        true,
+    )
+    .unwrap();
+    let sp = format!("{speed}");
+    sys.spawn(
+        "imu-can-driver",
+        "imu-can-driver",
+        &["run", "--replay", &s(&d.candump), "--speed", &sp],
+        false,
+    )
+    .unwrap();
+    sys.spawn(
+        "ldv-serial-driver",
+        "ldv-serial-driver",
+        &["run", "--replay", &s(&d.capture), "--speed", &sp],
+        false,
+    )
+    .unwrap();
+}
+
+/// Wait for the drivers to finish, then stop the services cleanly.
+pub fn finish(sys: &mut System, timeout: Duration) {
+    for n in ["imu-can-driver", "ldv-serial-driver"] {
+        let st = sys.wait(n, timeout).unwrap();
+        assert!(st.success(), "{n}: {st}");
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    for n in ["deadreckond", "fusiond", "loggerd"] {
+        let st = sys.stop(n, Duration::from_secs(20)).unwrap();
+        assert!(st.success(), "{n} exited with {st}");
+    }
+}
+
+/// The simulator's true calibration in message order.
+pub fn truth(rec: &Recording) -> [f64; 8] {
+    let c = &rec.config;
+    [
+        c.ldv.phi_x,
+        c.ldv.phi_z,
+        c.ldv.dk,
+        c.l_bg_m[0],
+        c.l_bg_m[1],
+        c.l_bg_m[2],
+        c.l_mg_m[0],
+        c.l_mg_m[2],
+    ]
+}

@@ -1,0 +1,161 @@
+//! The whole pipeline as processes on a short simulated drive: two drivers
+//! replaying the wire formats, fusiond, deadreckond and loggerd over
+//! iceoryx2. Nothing is lost anywhere (counted by sequence number and
+//! against the simulated sample counts) and the published calibration
+//! agrees with the simulator's truth.
+// Parameters are compared across parallel arrays (estimate, sigma, truth) by index.
+#![allow(clippy::needless_range_loop)]
+mod common;
+use ldvnav::report::read_logs;
+use ldvnav_log::Record;
+use ldvnav_types::{calibration_flags, nav_flags, velocity_flags};
+use nav_core::earth;
+use nav_sim::drives;
+use std::time::Duration;
+
+#[test]
+fn whole_pipeline_on_a_short_drive() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut sys = common::system(dir.path(), "p");
+    let d = common::prepare(
+        &mut sys,
+        dir.path(),
+        &drives::short_drive(60.0, 30.0),
+        2,
+        55.0,
+    );
+    common::start(&mut sys, &d, 20.0);
+    common::finish(&mut sys, Duration::from_secs(120));
+    let log = read_logs(&d.log_dir).unwrap();
+    assert_eq!((log.truncated, log.corrupt), (0, 0));
+
+    let mut n = [0u64; 8];
+    let mut lost = 0;
+    for r in &log.records {
+        match r {
+            Record::Lost { count, .. } => lost += count,
+            r => n[r.service().unwrap()] += 1,
+        }
+    }
+    println!("records per service {n:?}, lost {lost}");
+    let status = log
+        .records
+        .iter()
+        .rev()
+        .find_map(|r| {
+            if let Record::FusionStatus(s) = r {
+                Some(*s)
+            } else {
+                None
+            }
+        })
+        .expect("fusiond status");
+    println!("last fusiond status: {status:?}");
+    assert_eq!(lost, 0, "the logger lost messages");
+    assert_eq!(n[0], d.rec.imu.len() as u64, "IMU samples logged");
+    assert_eq!(n[1], d.rec.ldv.len() as u64, "LDV samples logged");
+    // fusiond's own accounting: everything received, nothing lost upstream.
+    let out = sys.stdout("fusiond");
+    assert!(
+        out.contains(&format!(
+            "{} IMU (0 lost), {} LDV (0 lost)",
+            d.rec.imu.len(),
+            d.rec.ldv.len()
+        )),
+        "{out}"
+    );
+
+    // One velocity message per reading after the alignment (55 s from rest at 0.5 s).
+    let after = d.rec.ldv.iter().filter(|l| l.t_s > 55.6).count() as u64;
+    assert_eq!(status.invalid, 0, "{status:?}");
+    assert_eq!(status.late + status.duplicates, 0, "{status:?}");
+    assert!(
+        n[3] + 5 >= after && n[3] <= after + 20,
+        "velocity {} vs {after} readings",
+        n[3]
+    );
+    let updated = log
+        .records
+        .iter()
+        .filter(|r| matches!(r, Record::Velocity(v) if v.flags & velocity_flags::UPDATED != 0))
+        .count();
+    assert!(
+        updated as f64 > 0.8 * n[3] as f64,
+        "{updated} updates of {}",
+        n[3]
+    );
+
+    let cal = log
+        .records
+        .iter()
+        .rev()
+        .find_map(|r| {
+            if let Record::Calibration(c) = r {
+                Some(*c)
+            } else {
+                None
+            }
+        })
+        .expect("a calibration message");
+    assert!(cal.flags & calibration_flags::FROM_FILE == 0);
+    let truth = common::truth(&d.rec);
+    for i in 0..8 {
+        let e = (cal.values[i] - truth[i]) / cal.sigma[i];
+        println!(
+            "param {i}: {:+.6} (true {:+.6}, sigma {:.2e}, {e:+.2} sigma)",
+            cal.values[i], truth[i], cal.sigma[i]
+        );
+        assert!(e.abs() < 3.0, "parameter {i} off by {e:.2} sigma");
+    }
+    assert!(cal.sigma[4] < 3e-3, "l_bg_y sigma {}", cal.sigma[4]);
+    let saved = nav_io::store::load(&d.calibration).expect("fusiond saved its calibration");
+    assert!(saved.generation >= 1 && saved.updates >= cal.updates);
+
+    // Navigation and dead reckoning against the truth at the end.
+    let t_first = d.rec.imu[0].t_s;
+    let last_nav = log
+        .records
+        .iter()
+        .rev()
+        .find_map(|r| {
+            if let Record::Nav(m) = r {
+                Some(*m)
+            } else {
+                None
+            }
+        })
+        .unwrap();
+    assert!(last_nav.flags & nav_flags::ALIGNED != 0 && last_nav.flags & nav_flags::LDV_AIDED != 0);
+    let truth_end = d.rec.truth_at(last_nav.t_nav_us as f64 * 1e-6 + t_first);
+    let p = |lat, lon, h| nav_core::Geodetic {
+        lat_rad: lat,
+        lon_rad: lon,
+        h_m: h,
+    };
+    let e_nav = earth::horizontal_distance(
+        &truth_end.pos_b,
+        &p(last_nav.lat_rad, last_nav.lon_rad, last_nav.h_m),
+    );
+    let last_dr = log
+        .records
+        .iter()
+        .rev()
+        .find_map(|r| {
+            if let Record::Dr(m) = r {
+                Some(*m)
+            } else {
+                None
+            }
+        })
+        .expect("dead-reckoning output");
+    let truth_dr = d.rec.truth_at(last_dr.t_nav_us as f64 * 1e-6 + t_first);
+    let e_dr = earth::horizontal_distance(
+        &truth_dr.pos_b,
+        &p(last_dr.lat_rad, last_dr.lon_rad, last_dr.h_m),
+    );
+    println!(
+        "final horizontal error: fusiond {e_nav:.2} m, deadreckond {e_dr:.2} m over {:.0} m",
+        last_dr.distance_m
+    );
+    assert!(e_nav < 5.0 && e_dr < 0.01 * last_dr.distance_m + 1.0);
+}
