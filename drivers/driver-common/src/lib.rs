@@ -70,6 +70,12 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
         reason: format!("{e:?}"),
     })?;
     if let Some(root) = &s.root {
+        // iceoryx2 joins file names to the root directly: it must end in '/'.
+        let root = if root.ends_with('/') {
+            root.clone()
+        } else {
+            format!("{root}/")
+        };
         let p = iceoryx2::prelude::Path::new(root.as_bytes()).map_err(|e| IpcError::Config {
             field: "ipc.root (LDVNAV_IPC_ROOT)",
             reason: format!("{root}: {e:?}"),

@@ -6,6 +6,8 @@
 //! that much; a file cut off mid-record is read up to the last whole record.
 //! A new file starts when the current one exceeds `max_bytes` or `max_age`.
 #![forbid(unsafe_code)]
+
+pub mod export;
 use ldvnav_log::{Header, LogError, LogWriter, Record};
 use std::fs::File;
 use std::io::{BufWriter, Write};

@@ -1,0 +1,51 @@
+//! The deployed example configuration parses; bad values are refused with
+//! the field named; unknown fields are errors (a typo must not be ignored).
+use fusiond::config::FusionConfig;
+
+fn err(text: &str) -> String {
+    FusionConfig::from_toml(text).unwrap_err().to_string()
+}
+
+const SITE: &str = "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\n";
+
+#[test]
+fn deployed_example_parses() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../deploy/config/fusiond.toml"
+    ))
+    .unwrap();
+    let c = FusionConfig::from_toml(&text).unwrap();
+    assert_eq!(c.site.static_s, 900.0);
+    c.navigator().unwrap();
+}
+
+#[test]
+fn bad_values_name_their_field() {
+    for (extra, field) in [
+        (
+            "[timing]\nreorder_window_ms = -1.0\n",
+            "timing.reorder_window_ms",
+        ),
+        ("[timing]\nmax_bridge_ms = 500.0\n", "timing.max_bridge_ms"),
+        ("[filter]\nmodel = \"fancy\"\n", "filter.model"),
+        ("[filter]\ngate_nis = 0.0\n", "filter.gate_nis"),
+        ("[output]\nnav_divisor = 0\n", "output.nav_divisor"),
+        (
+            "[calibration]\nsave_period_s = nan\n",
+            "calibration.save_period_s",
+        ),
+    ] {
+        let e = err(&format!("{SITE}{extra}"));
+        assert!(e.contains(field), "{extra:?}: {e}");
+    }
+    let e = err("[site]\nlat_deg = 95.0\nlon_deg = 0.0\nh_m = 0.0\n");
+    assert!(e.contains("site.lat_deg"), "{e}");
+    let e = err(&format!("{SITE}[timing]\nreorder_windw_ms = 5.0\n"));
+    assert!(
+        e.contains("reorder_windw_ms"),
+        "unknown field not named: {e}"
+    );
+    let e = err("[filter]\nmodel = \"carrier-centre\"\n");
+    assert!(e.contains("site"), "missing section not named: {e}");
+}
