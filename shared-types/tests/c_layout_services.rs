@@ -176,6 +176,9 @@ fn c_header_service_messages_match_rust_layout() {
         .map(|l| l.split_once(' ').unwrap())
         .map(|(k, v)| (k.to_string(), v.parse().unwrap()))
         .collect();
+    // The sizes docs/messages.md states.
+    let sizes: Vec<usize> = ls.iter().map(|l| l.1).collect();
+    assert_eq!(sizes, [144, 272, 216, 152, 120], "update docs/messages.md");
     let mut checked = 0;
     for (ct, size, fields) in &ls {
         assert_eq!(c.get(*ct), Some(size), "{ct} size");
