@@ -1,0 +1,163 @@
+//! Degraded modes and bad input at the engine: an LDV outage gives
+//! inertial-only navigation with a flag and an alarm, an IMU outage gives
+//! no output and an alarm, short IMU gaps are bridged and flagged, a long
+//! one restarts the navigation (keeping the calibration), and NaN or
+//! implausible samples are counted and never reach the filter.
+use fusiond::config::FusionConfig;
+use fusiond::engine::{Fusion, Out};
+use ldvnav_types::{alarms, imu_flags, ldv_flags, nav_flags, ImuSample, LdvSample, SCHEMA_VERSION};
+use nav_sim::{drives, simulate, Recording, SimConfig};
+
+fn imu_msg(rec: &Recording, k: usize) -> ImuSample {
+    let s = &rec.imu[k];
+    let dev = 1_000_000 + (s.t_s * 1e6).round() as u64;
+    ImuSample {
+        schema: SCHEMA_VERSION,
+        flags: imu_flags::VALID,
+        seq: k as u64,
+        t_ns: dev * 1000,
+        device_t_us: dev,
+        device_counter: k as u32,
+        reserved: 0,
+        dt_s: s.dt_s,
+        d_theta_rad: [s.d_theta_b[0], s.d_theta_b[1], s.d_theta_b[2]],
+        d_v_mps: [s.d_v_b[0], s.d_v_b[1], s.d_v_b[2]],
+    }
+}
+
+fn ldv_msg(rec: &Recording, k: usize) -> LdvSample {
+    let l = &rec.ldv[k];
+    let dev = 1_000_000 + (l.t_s * 1e6).round() as u64;
+    LdvSample {
+        schema: SCHEMA_VERSION,
+        flags: ldv_flags::VALID,
+        seq: k as u64,
+        t_ns: dev * 1000,
+        device_t_us: dev,
+        device_counter: k as u32,
+        device_status: 0,
+        speed_mps: l.speed_mps,
+    }
+}
+
+/// Feed IMU k in `imu` and the LDV readings up to its time, arrival = sample time.
+struct Feed<'a> {
+    rec: &'a Recording,
+    f: Fusion,
+    next_ldv: usize,
+    out: Vec<Out>,
+}
+
+impl Feed<'_> {
+    fn imu(&mut self, k: usize, with_ldv: bool, corrupt: Option<fn(&mut ImuSample)>) {
+        let mut s = imu_msg(self.rec, k);
+        if let Some(c) = corrupt {
+            c(&mut s);
+        }
+        let now = s.device_t_us * 1000;
+        self.f.push_imu(&s, now);
+        while self.next_ldv < self.rec.ldv.len()
+            && self.rec.ldv[self.next_ldv].t_s <= self.rec.imu[k].t_s
+        {
+            if with_ldv {
+                self.f.push_ldv(&ldv_msg(self.rec, self.next_ldv), now);
+            }
+            self.next_ldv += 1;
+        }
+        self.f.tick(now);
+        while let Some(o) = self.f.pop_output() {
+            self.out.push(o);
+        }
+    }
+}
+
+fn navs(out: &[Out]) -> Vec<ldvnav_types::NavStateMsg> {
+    out.iter()
+        .filter_map(|o| if let Out::Nav(n) = o { Some(*n) } else { None })
+        .collect()
+}
+
+#[test]
+fn outages_gaps_and_bad_samples() {
+    let rec = simulate(&drives::short_drive(30.0, 30.0), &SimConfig::paper(4));
+    let cfg = FusionConfig::from_toml(
+        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 25.0\n",
+    )
+    .unwrap();
+    let mut feed = Feed {
+        rec: &rec,
+        f: Fusion::new(&cfg, None).unwrap(),
+        next_ldv: 0,
+        out: Vec::new(),
+    };
+    let k_nav = 200 * 40; // 10 s into the drive after the 30 s stand
+    for k in 0..k_nav {
+        feed.imu(k, true, None);
+    }
+    let st = feed.f.state().expect("navigating");
+    assert_eq!(st.phase, nav_core::Phase::Navigating);
+    let n = navs(&feed.out);
+    assert!(n.last().unwrap().flags & nav_flags::LDV_AIDED != 0);
+    assert_eq!(feed.f.alarms(), 0);
+
+    // NaN, saturated and flagged-invalid IMU samples: counted, not used
+    // (each leaves a one-sample gap, bridged).
+    let before = feed.f.counters.invalid;
+    feed.imu(k_nav, true, Some(|s| s.d_theta_rad[0] = f64::NAN));
+    feed.imu(k_nav + 1, true, Some(|s| s.d_v_mps[2] = 5.0)); // 1000 m/s^2
+    feed.imu(k_nav + 2, true, Some(|s| s.flags = 0));
+    assert_eq!(feed.f.counters.invalid - before, 3);
+    feed.out.clear();
+    feed.imu(k_nav + 3, true, None);
+    let n = navs(&feed.out);
+    assert!(
+        n.last().unwrap().flags & nav_flags::AFTER_IMU_GAP != 0,
+        "gap not flagged"
+    );
+    assert_eq!(feed.f.counters.bridged, 1);
+    let p = feed.f.state().unwrap();
+    let cov_ok = p.cal_sigma.iter().all(|s| s.is_finite());
+    assert!(cov_ok && p.nav.pos.lat_rad.is_finite());
+
+    // LDV outage of 2 s (the beam lost the road): inertial only, flagged.
+    feed.out.clear();
+    for k in k_nav + 4..k_nav + 404 {
+        feed.imu(k, false, None);
+    }
+    assert!(feed.f.alarms() & alarms::LDV_LOST != 0);
+    let n = navs(&feed.out);
+    assert!(
+        n.len() >= 390,
+        "navigation stopped during the LDV outage: {}",
+        n.len()
+    );
+    assert!(n.last().unwrap().flags & nav_flags::INERTIAL_ONLY != 0);
+    assert!(feed.out.iter().all(|o| !matches!(o, Out::Velocity(_))));
+    // Back: aided again.
+    feed.out.clear();
+    for k in k_nav + 404..k_nav + 600 {
+        feed.imu(k, true, None);
+    }
+    assert_eq!(feed.f.alarms() & alarms::LDV_LOST, 0);
+    assert!(navs(&feed.out).last().unwrap().flags & nav_flags::LDV_AIDED != 0);
+
+    // IMU outage: alarm, no output.
+    feed.out.clear();
+    let t_last = imu_msg(&rec, k_nav + 599).device_t_us * 1000;
+    feed.f.tick(t_last + 300_000_000);
+    assert!(feed.f.alarms() & alarms::IMU_LOST != 0);
+    assert!(feed.f.pop_output().is_none());
+
+    // The IMU returns 1 s later: too long to bridge, navigation restarts
+    // (waits for the next stop) and keeps the calibration learnt so far.
+    let resets = feed.f.counters.resets;
+    for k in k_nav + 800..k_nav + 900 {
+        feed.imu(k, true, None);
+    }
+    assert_eq!(feed.f.counters.resets, resets + 1);
+    assert!(
+        feed.f.state().is_none(),
+        "navigating after a 1 s IMU gap while driving"
+    );
+    assert_eq!(feed.f.alarms() & alarms::IMU_LOST, 0);
+}
