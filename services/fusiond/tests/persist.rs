@@ -39,10 +39,13 @@ fn good_file_is_the_prior() {
     assert_eq!(cov[(7, 7)], 8e-6);
 }
 
+/// (case, how to write the file, what the refusal must say).
+type Case = (&'static str, Box<dyn Fn(&std::path::Path)>, &'static str);
+
 #[test]
 fn bad_files_are_set_aside() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: Vec<(&str, Box<dyn Fn(&std::path::Path)>, &str)> = vec![
+    let cases: Vec<Case> = vec![
         (
             "garbage",
             Box::new(|p| std::fs::write(p, b"\x00\x01not json").unwrap()),
