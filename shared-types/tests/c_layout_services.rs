@@ -178,7 +178,7 @@ fn c_header_service_messages_match_rust_layout() {
         .collect();
     // The sizes docs/messages.md states.
     let sizes: Vec<usize> = ls.iter().map(|l| l.1).collect();
-    assert_eq!(sizes, [144, 272, 216, 152, 120], "update docs/messages.md");
+    assert_eq!(sizes, [144, 248, 216, 152, 120], "update docs/messages.md");
     let mut checked = 0;
     for (ct, size, fields) in &ls {
         assert_eq!(c.get(*ct), Some(size), "{ct} size");

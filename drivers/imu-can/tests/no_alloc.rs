@@ -6,36 +6,12 @@ use driver_common::{node, subscriber, EventPublisher, IpcSettings};
 use imu_can::proto::ImuRecord;
 use imu_can::{CanIds, Reassembler};
 use ldvnav_types::{service, ImuSample, SCHEMA_VERSION};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-struct Counting;
-thread_local! {
-    static ALLOCS: Cell<u64> = const { Cell::new(0) };
-}
-// SAFETY: forwards unchanged to the system allocator; the counter is a
-// const-initialised thread-local Cell, which neither allocates nor re-enters.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same layout contract as our caller's.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        // SAFETY: p was allocated by System with layout l.
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        // SAFETY: p was allocated by System with layout l.
-        unsafe { System.realloc(p, l, n) }
-    }
-}
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: count_alloc::Counting = count_alloc::Counting;
 
 fn allocs() -> u64 {
-    ALLOCS.with(|c| c.get())
+    count_alloc::allocations()
 }
 
 #[test]
