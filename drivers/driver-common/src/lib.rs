@@ -11,8 +11,10 @@ use thiserror::Error;
 
 mod daemon;
 mod sub;
+mod wait;
 pub use daemon::{init_logging, SystemdNotifier};
 pub use sub::{EventSubscriber, SeqTracker, SeqVerdict, Sequenced};
+pub use wait::{attach, wait_once, waitset, Wakeable};
 
 /// Errors of the IPC shell; each names what failed.
 #[derive(Debug, Error)]

@@ -4,10 +4,9 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use deadreckond::DrService;
 use driver_common::{
-    init_logging, monotonic_ns, node, EventPublisher, EventSubscriber, IpcSettings, SystemdNotifier,
+    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber,
+    IpcSettings, SystemdNotifier, Wakeable,
 };
-use iceoryx2::prelude::*;
-use iceoryx2::waitset::WaitSetRunResult;
 use ldvnav_types::{service, CalibrationMsg, DrMsg, ImuSample, NavStateMsg, VelocityMsg};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -44,47 +43,25 @@ fn run(cli: &Cli) -> Result<()> {
     )?;
     let nav = EventSubscriber::<NavStateMsg>::new(&node, service::NAV, service::NAV_EVENT)?;
     let mut out = EventPublisher::<DrMsg>::new(&node, service::DR, service::DR_EVENT)?;
-    let ws = WaitSetBuilder::new()
-        .create::<ipc::Service>()
-        .map_err(|e| anyhow::anyhow!("WaitSet: {e:?}"))?;
-    let attach = |l| {
-        ws.attach_notification(l)
-            .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))
-    };
+    let ws = waitset()?;
     let guards = [
-        attach(imu.listener())?,
-        attach(vel.listener())?,
-        attach(cal.listener())?,
-        attach(nav.listener())?,
+        attach(&ws, &imu)?,
+        attach(&ws, &vel)?,
+        attach(&ws, &cal)?,
+        attach(&ws, &nav)?,
+    ];
+    let attached: [(&_, &dyn Wakeable); 4] = [
+        (&guards[0], &imu),
+        (&guards[1], &vel),
+        (&guards[2], &cal),
+        (&guards[3], &nav),
     ];
     let mut sd = SystemdNotifier::new();
     sd.ready();
     let mut last_tick = Instant::now();
     loop {
-        let r = ws.wait_and_process_once_with_timeout(
-            |id| {
-                let subs: [&dyn Fn(); 4] = [
-                    &|| imu.drain_events(),
-                    &|| vel.drain_events(),
-                    &|| cal.drain_events(),
-                    &|| nav.drain_events(),
-                ];
-                for (g, drain) in guards.iter().zip(subs) {
-                    if id.has_event_from(g) {
-                        drain();
-                    }
-                }
-                CallbackProgression::Continue
-            },
-            Duration::from_millis(200),
-        );
-        match r {
-            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break,
-            Ok(_) => {}
-            Err(e) => {
-                tracing::error!("WaitSet: {e:?}");
-                break;
-            }
+        if !wait_once(&ws, &attached, Duration::from_millis(200)) {
+            break;
         }
         while let Some(c) = cal.receive()? {
             svc.push_calibration(&c);

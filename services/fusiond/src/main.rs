@@ -5,13 +5,12 @@
 use anyhow::{Context, Result};
 use clap::Parser;
 use driver_common::{
-    init_logging, monotonic_ns, node, EventPublisher, EventSubscriber, IpcSettings, SystemdNotifier,
+    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber,
+    IpcSettings, SystemdNotifier, Wakeable,
 };
 use fusiond::config::FusionConfig;
 use fusiond::engine::{Fusion, Out};
 use fusiond::persist::{self, Loaded};
-use iceoryx2::prelude::*;
-use iceoryx2::waitset::WaitSetRunResult;
 use ldvnav_types::{
     alarms, service, CalibrationMsg, FusionStatus, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
     SCHEMA_VERSION,
@@ -135,15 +134,9 @@ fn run(cli: &Cli) -> Result<()> {
         cal: EventPublisher::new(&node, service::CALIBRATION, service::CALIBRATION_EVENT)?,
         status: EventPublisher::new(&node, service::STATUS, service::STATUS_EVENT)?,
     };
-    let ws = WaitSetBuilder::new()
-        .create::<ipc::Service>()
-        .map_err(|e| anyhow::anyhow!("WaitSet: {e:?}"))?;
-    let g_imu = ws
-        .attach_notification(imu.listener())
-        .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))?;
-    let g_ldv = ws
-        .attach_notification(ldv.listener())
-        .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))?;
+    let ws = waitset()?;
+    let (g_imu, g_ldv) = (attach(&ws, &imu)?, attach(&ws, &ldv)?);
+    let attached: [(&_, &dyn Wakeable); 2] = [(&g_imu, &imu), (&g_ldv, &ldv)];
     let mut sd = SystemdNotifier::new();
     sd.ready();
     tracing::info!("fusiond running");
@@ -155,25 +148,8 @@ fn run(cli: &Cli) -> Result<()> {
     let mut last_dropped = 0u64;
     let mut last_ldv_late = (0u64, 0u64);
     loop {
-        let r = ws.wait_and_process_once_with_timeout(
-            |id| {
-                if id.has_event_from(&g_imu) {
-                    imu.drain_events();
-                }
-                if id.has_event_from(&g_ldv) {
-                    ldv.drain_events();
-                }
-                CallbackProgression::Continue
-            },
-            Duration::from_millis(100),
-        );
-        match r {
-            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break,
-            Ok(_) => {}
-            Err(e) => {
-                tracing::error!("WaitSet: {e:?}");
-                break;
-            }
+        if !wait_once(&ws, &attached, Duration::from_millis(100)) {
+            break;
         }
         // Both queues drained; the engine orders them by time.
         while let Some(s) = imu.receive()? {

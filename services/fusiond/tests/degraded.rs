@@ -5,39 +5,17 @@
 //! implausible samples are counted and never reach the filter.
 use fusiond::config::FusionConfig;
 use fusiond::engine::{Fusion, Out};
-use ldvnav_types::{alarms, imu_flags, ldv_flags, nav_flags, ImuSample, LdvSample, SCHEMA_VERSION};
+use ldvnav_types::{alarms, nav_flags, ImuSample, LdvSample};
 use nav_sim::{drives, simulate, Recording, SimConfig};
 
+mod common;
+
 fn imu_msg(rec: &Recording, k: usize) -> ImuSample {
-    let s = &rec.imu[k];
-    let dev = 1_000_000 + (s.t_s * 1e6).round() as u64;
-    ImuSample {
-        schema: SCHEMA_VERSION,
-        flags: imu_flags::VALID,
-        seq: k as u64,
-        t_ns: dev * 1000,
-        device_t_us: dev,
-        device_counter: k as u32,
-        reserved: 0,
-        dt_s: s.dt_s,
-        d_theta_rad: [s.d_theta_b[0], s.d_theta_b[1], s.d_theta_b[2]],
-        d_v_mps: [s.d_v_b[0], s.d_v_b[1], s.d_v_b[2]],
-    }
+    common::imu_msg(rec, k, 1_000_000)
 }
 
 fn ldv_msg(rec: &Recording, k: usize) -> LdvSample {
-    let l = &rec.ldv[k];
-    let dev = 1_000_000 + (l.t_s * 1e6).round() as u64;
-    LdvSample {
-        schema: SCHEMA_VERSION,
-        flags: ldv_flags::VALID,
-        seq: k as u64,
-        t_ns: dev * 1000,
-        device_t_us: dev,
-        device_counter: k as u32,
-        device_status: 0,
-        speed_mps: l.speed_mps,
-    }
+    common::ldv_msg(rec, k, 1_000_000)
 }
 
 /// Feed IMU k in `imu` and the LDV readings up to its time, arrival = sample time.

@@ -6,8 +6,10 @@
 #![allow(clippy::needless_range_loop)]
 use fusiond::config::FusionConfig;
 use fusiond::engine::{Fusion, Out};
-use ldvnav_types::{imu_flags, ldv_flags, ImuSample, LdvSample, SCHEMA_VERSION};
-use nav_sim::{drives, simulate, Recording, SimConfig};
+use ldvnav_types::{ImuSample, LdvSample};
+use nav_sim::{drives, simulate, SimConfig};
+
+mod common;
 
 const T0_US: u64 = 5_000_000;
 
@@ -16,48 +18,6 @@ fn config(static_s: f64) -> FusionConfig {
         "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = {static_s}\n"
     ))
     .unwrap()
-}
-
-fn samples(rec: &Recording) -> (Vec<ImuSample>, Vec<LdvSample>) {
-    let imu = rec
-        .imu
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let dev = T0_US + (s.t_s * 1e6).round() as u64;
-            ImuSample {
-                schema: SCHEMA_VERSION,
-                flags: imu_flags::VALID,
-                seq: k as u64,
-                t_ns: dev * 1000,
-                device_t_us: dev,
-                device_counter: k as u32,
-                reserved: 0,
-                dt_s: s.dt_s,
-                d_theta_rad: [s.d_theta_b[0], s.d_theta_b[1], s.d_theta_b[2]],
-                d_v_mps: [s.d_v_b[0], s.d_v_b[1], s.d_v_b[2]],
-            }
-        })
-        .collect();
-    let ldv = rec
-        .ldv
-        .iter()
-        .enumerate()
-        .map(|(k, l)| {
-            let dev = T0_US + (l.t_s * 1e6).round() as u64;
-            LdvSample {
-                schema: SCHEMA_VERSION,
-                flags: ldv_flags::VALID,
-                seq: k as u64,
-                t_ns: dev * 1000,
-                device_t_us: dev,
-                device_counter: k as u32,
-                device_status: 0,
-                speed_mps: l.speed_mps,
-            }
-        })
-        .collect();
-    (imu, ldv)
 }
 
 /// Feed with arrival time = sample time + latency (IMU jitter by index).
@@ -93,7 +53,7 @@ fn run(cfg: &FusionConfig, imu: &[ImuSample], ldv: &[LdvSample], ldv_lat_us: u64
 #[test]
 fn engine_calibrates_and_is_independent_of_arrival_order() {
     let rec = simulate(&drives::short_drive(60.0, 30.0), &SimConfig::paper(2));
-    let (imu, ldv) = samples(&rec);
+    let (imu, ldv) = common::samples(&rec, T0_US);
     let cfg = config(55.0);
     let prompt = run(&cfg, &imu, &ldv, 200);
     let late = run(&cfg, &imu, &ldv, 12_000);

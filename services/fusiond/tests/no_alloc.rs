@@ -4,8 +4,9 @@
 //! calibration messages. A counting global allocator sees every allocation.
 use fusiond::config::FusionConfig;
 use fusiond::engine::Fusion;
-use ldvnav_types::{imu_flags, ldv_flags, ImuSample, LdvSample, SCHEMA_VERSION};
 use nav_sim::{drives, simulate, SimConfig};
+
+mod common;
 
 #[global_allocator]
 static GLOBAL: count_alloc::Counting = count_alloc::Counting;
@@ -18,44 +19,7 @@ fn engine_hot_path_allocates_nothing() {
     )
     .unwrap();
     let mut f = Fusion::new(&cfg, None).unwrap();
-    let imu: Vec<ImuSample> = rec
-        .imu
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let dev = 1_000_000 + (s.t_s * 1e6).round() as u64;
-            ImuSample {
-                schema: SCHEMA_VERSION,
-                flags: imu_flags::VALID,
-                seq: k as u64,
-                t_ns: dev * 1000,
-                device_t_us: dev,
-                device_counter: k as u32,
-                reserved: 0,
-                dt_s: s.dt_s,
-                d_theta_rad: [s.d_theta_b[0], s.d_theta_b[1], s.d_theta_b[2]],
-                d_v_mps: [s.d_v_b[0], s.d_v_b[1], s.d_v_b[2]],
-            }
-        })
-        .collect();
-    let ldv: Vec<LdvSample> = rec
-        .ldv
-        .iter()
-        .enumerate()
-        .map(|(k, l)| {
-            let dev = 1_000_000 + (l.t_s * 1e6).round() as u64;
-            LdvSample {
-                schema: SCHEMA_VERSION,
-                flags: ldv_flags::VALID,
-                seq: k as u64,
-                t_ns: dev * 1000,
-                device_t_us: dev,
-                device_counter: k as u32,
-                device_status: 0,
-                speed_mps: l.speed_mps,
-            }
-        })
-        .collect();
+    let (imu, ldv) = common::samples(&rec, 1_000_000);
     let mut j = 0;
     let mut run = |range: std::ops::Range<usize>, f: &mut Fusion| {
         let mut outputs = 0u64;

@@ -3,11 +3,11 @@
 use anyhow::Result;
 use clap::Parser;
 use driver_common::{
-    init_logging, monotonic_ns, node, EventSubscriber, IpcSettings, Sequenced, SystemdNotifier,
+    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings,
+    Sequenced, SystemdNotifier, Wakeable,
 };
 use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
-use iceoryx2::waitset::WaitSetRunResult;
 use ldvnav_log::Record;
 use ldvnav_types::*;
 use loggerd::{RotateConfig, RotatingLog};
@@ -33,9 +33,7 @@ struct Cli {
 }
 
 /// One subscribed service.
-trait Tap {
-    fn listener(&self) -> &Listener<ipc::Service>;
-    fn drain_events(&self);
+trait Tap: Wakeable {
     /// Write what is waiting; returns records written.
     fn drain(&self, log: &mut RotatingLog) -> Result<u64>;
     fn lost(&self) -> u64;
@@ -49,13 +47,16 @@ struct Sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> {
     reported: Cell<u64>,
 }
 
-impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub<T> {
+impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Wakeable for Sub<T> {
     fn listener(&self) -> &Listener<ipc::Service> {
         self.sub.listener()
     }
     fn drain_events(&self) {
         self.sub.drain_events()
     }
+}
+
+impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub<T> {
     fn drain(&self, log: &mut RotatingLog) -> Result<u64> {
         let mut n = 0;
         while let Some(m) = self.sub.receive()? {
@@ -131,38 +132,22 @@ fn run(cli: &Cli) -> Result<()> {
         monotonic_ns(),
     )?;
     tracing::info!("logging to {}", log.path().display());
-    let ws = WaitSetBuilder::new()
-        .create::<ipc::Service>()
-        .map_err(|e| anyhow::anyhow!("WaitSet: {e:?}"))?;
+    let ws = waitset()?;
     let mut guards = Vec::new();
     for t in &taps {
-        guards.push(
-            ws.attach_notification(t.listener())
-                .map_err(|e| anyhow::anyhow!("WaitSet attach: {e:?}"))?,
-        );
+        guards.push(attach(&ws, t.as_ref())?);
     }
+    let attached: Vec<(&_, &dyn Wakeable)> = guards
+        .iter()
+        .zip(&taps)
+        .map(|(g, t)| (g, t.as_ref() as &dyn Wakeable))
+        .collect();
     let mut sd = SystemdNotifier::new();
     sd.ready();
     let tick = Duration::from_millis(cli.fsync_ms.clamp(10, 200));
     loop {
-        let r = ws.wait_and_process_once_with_timeout(
-            |id| {
-                for (g, t) in guards.iter().zip(&taps) {
-                    if id.has_event_from(g) {
-                        t.drain_events();
-                    }
-                }
-                CallbackProgression::Continue
-            },
-            tick,
-        );
-        match r {
-            Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => break,
-            Ok(_) => {}
-            Err(e) => {
-                tracing::error!("WaitSet: {e:?}");
-                break;
-            }
+        if !wait_once(&ws, &attached, tick) {
+            break;
         }
         for t in &taps {
             t.drain(&mut log)?;
