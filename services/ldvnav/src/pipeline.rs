@@ -8,7 +8,7 @@ use std::ffi::OsStr;
 use std::os::unix::net::UnixDatagram;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
 
@@ -92,24 +92,50 @@ pub struct System {
     work: PathBuf,
     prefix: String,
     ready: mpsc::Receiver<()>,
+    notes: Arc<Notes>,
     stop: Arc<AtomicBool>,
     reader: Option<std::thread::JoinHandle<()>>,
     notify_path: PathBuf,
     procs: Vec<Proc>,
 }
 
+/// Counts of the sd_notify messages received (all processes together).
+#[derive(Debug, Default)]
+pub struct Notes {
+    /// `READY=1`.
+    pub ready: AtomicU64,
+    /// `WATCHDOG=1`.
+    pub watchdog: AtomicU64,
+    /// `STOPPING=1`.
+    pub stopping: AtomicU64,
+    /// `STATUS=...`.
+    pub status: AtomicU64,
+}
+
 /// Read the notification socket all the time, as systemd does: a datagram
 /// socket nobody reads fills (10 datagrams here) and then blocks the
 /// senders' sd_notify calls.
-fn read_notifications(sock: UnixDatagram, tx: mpsc::Sender<()>, stop: Arc<AtomicBool>) {
+fn read_notifications(
+    sock: UnixDatagram,
+    tx: mpsc::Sender<()>,
+    notes: Arc<Notes>,
+    stop: Arc<AtomicBool>,
+) {
     let mut buf = [0u8; 4096];
     while !stop.load(Ordering::Relaxed) {
         if let Ok(n) = sock.recv(&mut buf) {
-            if String::from_utf8_lossy(&buf[..n])
-                .lines()
-                .any(|l| l == "READY=1")
-            {
-                let _ = tx.send(());
+            for l in String::from_utf8_lossy(&buf[..n]).lines() {
+                let c = match l.split_once('=').map(|x| x.0) {
+                    Some("READY") => {
+                        let _ = tx.send(());
+                        &notes.ready
+                    }
+                    Some("WATCHDOG") => &notes.watchdog,
+                    Some("STOPPING") => &notes.stopping,
+                    Some("STATUS") => &notes.status,
+                    _ => continue,
+                };
+                c.fetch_add(1, Ordering::Relaxed);
             }
         }
     }
@@ -126,13 +152,15 @@ impl System {
         notify.set_read_timeout(Some(Duration::from_millis(100)))?;
         let (tx, ready) = mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
-        let st = stop.clone();
-        let reader = std::thread::spawn(move || read_notifications(notify, tx, st));
+        let notes = Arc::new(Notes::default());
+        let (st, nt) = (stop.clone(), notes.clone());
+        let reader = std::thread::spawn(move || read_notifications(notify, tx, nt, st));
         Ok(Self {
             bins,
             work: work.to_path_buf(),
             prefix: prefix.into(),
             ready,
+            notes,
             stop,
             reader: Some(reader),
             notify_path,
@@ -148,6 +176,18 @@ impl System {
         args: &[S],
         ready: bool,
     ) -> Result<()> {
+        self.spawn_env(name, bin, args, &[], ready)
+    }
+
+    /// [`System::spawn`] with extra environment variables.
+    pub fn spawn_env<S: AsRef<OsStr>>(
+        &mut self,
+        name: &str,
+        bin: &str,
+        args: &[S],
+        env: &[(&str, &str)],
+        ready: bool,
+    ) -> Result<()> {
         // Old notifications (from processes not waited for) must not count.
         while self.ready.try_recv().is_ok() {}
         let out = std::fs::File::create(self.work.join(format!("{name}.out")))?;
@@ -157,6 +197,7 @@ impl System {
             .env("LDVNAV_IPC_PREFIX", &self.prefix)
             .env("NOTIFY_SOCKET", &self.notify_path)
             .env_remove("JOURNAL_STREAM")
+            .envs(env.iter().copied())
             .stdin(Stdio::null())
             .stdout(out)
             .stderr(err)
@@ -222,6 +263,11 @@ impl System {
     /// What `name` printed on stdout.
     pub fn stdout(&self, name: &str) -> String {
         std::fs::read_to_string(self.work.join(format!("{name}.out"))).unwrap_or_default()
+    }
+
+    /// sd_notify messages received so far.
+    pub fn notes(&self) -> &Notes {
+        &self.notes
     }
 
     /// The work directory.
