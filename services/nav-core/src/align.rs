@@ -7,7 +7,6 @@ use crate::error_model::{self, ImuNoise, Mat15};
 use crate::idx::{self, at};
 use crate::kf::Kf;
 use crate::mech::Strapdown;
-use crate::rotation::rotvec_to_mat;
 use crate::types::{Geodetic, ImuIncrement, Mat3, NavState, Vec3};
 use nalgebra::{SMatrix, SVector, UnitQuaternion};
 
@@ -222,10 +221,11 @@ pub fn feedback(s: &NavState, dx15: &SVector<f64, { idx::N_SINS }>) -> NavState 
     let phi: Vec3 = dx15.fixed_rows::<3>(at(idx::PHI)).into_owned();
     let dv: Vec3 = dx15.fixed_rows::<3>(at(idx::VEL)).into_owned();
     let dp: Vec3 = dx15.fixed_rows::<3>(at(idx::POS)).into_owned();
-    let c = rotvec_to_mat(&phi) * s.c_nb();
+    // exp([phi x]) c_nb as a quaternion product (no matrix-to-quaternion
+    // conversion, which is iterative in nalgebra).
     NavState {
         t_s: s.t_s,
-        q_nb: UnitQuaternion::from_matrix(&c),
+        q_nb: UnitQuaternion::from_scaled_axis(phi) * s.q_nb,
         v_n: s.v_n - dv,
         pos: Geodetic::from_vec(&(s.pos.as_vec() - dp)),
     }

@@ -5,7 +5,7 @@ use crate::earth;
 use crate::idx::{self, at};
 use crate::rotation::skew;
 use crate::types::{Geodetic, Mat3, Vec3};
-use nalgebra::SMatrix;
+use nalgebra::{SMatrix, SVector};
 
 /// 15x15 matrix.
 pub type Mat15 = SMatrix<f64, { idx::N_SINS }, { idx::N_SINS }>;
@@ -162,8 +162,55 @@ pub fn q_continuous(noise: &ImuNoise) -> Mat15 {
     q
 }
 
+/// The transition matrix in structured form: `Phi = I + [G; 0]`, `G` the
+/// `N_DYN` x 15 top rows of `Phi - I` (the bias rows are zero).
+pub type Gdyn = SMatrix<f64, { idx::N_DYN }, { idx::N_SINS }>;
+
+/// Eq. (F.8)-(F.9) exploiting the structure (docs/filter.md, "Cost"):
+/// the bias rows of F are zero, so `(F dt)^2` needs only the top `N_DYN`
+/// rows, and with a diagonal `Qc` (eq. (F.7)) `Phi Qc Phi^T = Qc + G Qc +
+/// Qc G^T + G Qc G^T` costs one 9x15x9 product. Same result as
+/// [`discretise`] to rounding (tested).
+pub fn discretise_structured(
+    f: &Mat15,
+    qc_diag: &SVector<f64, { idx::N_SINS }>,
+    dt: f64,
+) -> (Gdyn, Mat15) {
+    debug_assert!(
+        f.fixed_rows::<{ idx::N_SINS - idx::N_DYN }>(idx::N_DYN)
+            .iter()
+            .all(|&x| x == 0.0),
+        "bias rows of F must be zero"
+    );
+    // Top rows of F dt; its bias rows are zero, so (F dt)^2 = top[:, dyn] * top.
+    let top: Gdyn = f.fixed_rows::<{ idx::N_DYN }>(0) * dt;
+    let g: Gdyn = top + 0.5 * (top.fixed_columns::<{ idx::N_DYN }>(0) * top);
+    // G Qc: column j of G scaled by qc_j.
+    let mut gq = g;
+    for (j, mut col) in gq.column_iter_mut().enumerate() {
+        col *= qc_diag[j];
+    }
+    let mut qd = Mat15::from_diagonal(&(qc_diag * dt));
+    let half = 0.5 * dt;
+    let gqg = gq * g.transpose();
+    {
+        let mut rows = qd.fixed_rows_mut::<{ idx::N_DYN }>(0);
+        rows += half * gq;
+    }
+    {
+        let mut cols = qd.fixed_columns_mut::<{ idx::N_DYN }>(0);
+        cols += half * gq.transpose();
+    }
+    {
+        let mut blk = qd.fixed_view_mut::<{ idx::N_DYN }, { idx::N_DYN }>(0, 0);
+        blk += half * gqg;
+    }
+    (g, qd)
+}
+
 /// Discretise over `dt`, eq. (F.8)-(F.9): `Phi = I + F dt + (F dt)^2 / 2`,
-/// `Qd = (Phi Qc Phi^T + Qc) dt / 2` (trapezoidal).
+/// `Qd = (Phi Qc Phi^T + Qc) dt / 2` (trapezoidal). Dense: the reference for
+/// [`discretise_structured`], and used by the alignment filters.
 pub fn discretise(f: &Mat15, qc: &Mat15, dt: f64) -> (Mat15, Mat15) {
     let fdt = f * dt;
     let phi = Mat15::identity() + fdt + 0.5 * fdt * fdt;

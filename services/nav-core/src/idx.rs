@@ -14,6 +14,10 @@ pub const BG: Range<usize> = 9..12;
 pub const BA: Range<usize> = 12..15;
 /// Number of SINS error states.
 pub const N_SINS: usize = 15;
+/// The SINS states with dynamics (PHI, VEL, POS): the bias rows of F are
+/// zero (random constants plus random walk, eq. (F.1)), so only these rows
+/// of `Phi - I` are non-zero.
+pub const N_DYN: usize = 9;
 
 /// First index of a range (for `fixed_view::<3, 3>(r, c)` calls).
 #[inline]

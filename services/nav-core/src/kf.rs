@@ -20,6 +20,20 @@ pub struct UpdateOutcome<const N: usize> {
     pub nis: f64,
 }
 
+/// Outcome of [`Kf::update_gated`].
+#[derive(Debug, Clone, Copy)]
+pub enum Gated<const N: usize> {
+    /// Applied.
+    Updated(UpdateOutcome<N>),
+    /// Failed the gate (or its NIS is NaN); nothing changed.
+    Rejected {
+        /// Its NIS.
+        nis: f64,
+    },
+    /// `S` singular; nothing changed.
+    Singular,
+}
+
 impl<const N: usize> Kf<N> {
     /// From an initial covariance.
     pub fn new(p: SMatrix<f64, N, N>) -> Self {
@@ -64,9 +78,48 @@ impl<const N: usize> Kf<N> {
         Some(UpdateOutcome { dx, nis })
     }
 
+    /// The LDV filter's update: NIS gate and Joseph form in one pass, at
+    /// O(N^2 M) instead of O(N^3) (docs/filter.md, "Cost"). With `U = H P`
+    /// and `S = U H^T + R`, `K = U^T S^-1` and the Joseph form expands
+    /// exactly, for any gain, to `P - K U - (K U)^T + K S K^T`, eq. (K.4'):
+    /// the same matrix as [`Kf::update`] up to rounding (tested), never the
+    /// short form `P - K U` whose rounding can lose positive definiteness.
+    pub fn update_gated<const M: usize>(
+        &mut self,
+        z: &SVector<f64, M>,
+        h: &SMatrix<f64, M, N>,
+        r: &SMatrix<f64, M, M>,
+        gate: f64,
+    ) -> Gated<N> {
+        let u = h * self.p;
+        let s = u * h.transpose() + r;
+        let Some(s_inv) = s.try_inverse() else {
+            return Gated::Singular;
+        };
+        let nis = (z.transpose() * s_inv * z)[(0, 0)];
+        // A NaN NIS fails the gate too.
+        if nis.is_nan() || nis > gate {
+            return Gated::Rejected { nis };
+        }
+        let k = u.transpose() * s_inv; // eq. (K.2), P symmetric
+        let dx = k * z; // eq. (K.3)
+        let ku = k * u;
+        let ksk = (k * s) * k.transpose();
+        self.p += ksk - ku - ku.transpose(); // eq. (K.4')
+        self.symmetrise();
+        Gated::Updated(UpdateOutcome { dx, nis })
+    }
+
     /// Force exact symmetry (rounding in the products breaks it slightly).
     pub fn symmetrise(&mut self) {
-        self.p = 0.5 * (self.p + self.p.transpose());
+        // In place, upper triangle against lower: no temporary matrices.
+        for j in 0..N {
+            for i in 0..j {
+                let m = 0.5 * (self.p[(i, j)] + self.p[(j, i)]);
+                self.p[(i, j)] = m;
+                self.p[(j, i)] = m;
+            }
+        }
     }
 }
 

@@ -1,9 +1,9 @@
 //! The calibration filter: 15 SINS error states plus the LDV calibration
 //! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
 use crate::calib::{CalibrationSigma, LdvCalibration, LdvModelKind};
-use crate::error_model::{ImuNoise, Mat15};
+use crate::error_model::{Gdyn, ImuNoise, Mat15};
 use crate::idx::{self, at};
-use crate::kf::Kf;
+use crate::kf::{Gated, Kf};
 use crate::ldv_meas::{HMat, MeasOptions};
 use crate::types::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
@@ -164,7 +164,34 @@ impl LdvFilter {
         }
     }
 
-    /// Covariance propagation exploiting the block structure, eq. (L.11):
+    /// Covariance propagation with the structured transition of
+    /// [`crate::error_model::discretise_structured`], eq. (L.11'): with
+    /// `Phi = I + E`, `E` non-zero only in its top `N_DYN` rows (`G`),
+    /// `Phi P Phi^T = P + E P + (E P)^T + E P E^T`; `E P` is `G` times the
+    /// first 15 rows of P (9x15x25), `E P E^T` one 9x15x9 product. Same
+    /// result as [`LdvFilter::propagate`] to rounding (tested).
+    pub fn propagate_structured(&mut self, g: &Gdyn, qd: &Mat15) {
+        let p = &mut self.kf.p;
+        let gp: SMatrix<f64, { idx::N_DYN }, { idx::N }> = g * p.fixed_rows::<{ idx::N_SINS }>(0);
+        let gpg = gp.fixed_columns::<{ idx::N_SINS }>(0) * g.transpose();
+        {
+            let mut rows = p.fixed_rows_mut::<{ idx::N_DYN }>(0);
+            rows += gp;
+        }
+        {
+            let mut cols = p.fixed_columns_mut::<{ idx::N_DYN }>(0);
+            cols += gp.transpose();
+        }
+        {
+            let mut blk = p.fixed_view_mut::<{ idx::N_DYN }, { idx::N_DYN }>(0, 0);
+            blk += gpg;
+        }
+        let mut a = p.fixed_view_mut::<{ idx::N_SINS }, { idx::N_SINS }>(0, 0);
+        a += qd;
+        self.kf.symmetrise();
+    }
+
+    /// Reference propagation (dense SINS block), eq. (L.11):
     /// the calibration states have no dynamics and no noise, so with
     /// `P = [A B; B^T C]`: `A <- Phi A Phi^T + Qd`, `B <- Phi B`, `C <- C`.
     pub fn propagate(&mut self, phi: &Mat15, qd: &Mat15) {
@@ -183,21 +210,17 @@ impl LdvFilter {
 
     /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to feed back.
     pub fn update(&mut self, z: &Vec3, h: &HMat, r: &Mat3) -> (Option<XVec>, LdvOutcome) {
-        let Some(nis) = self.kf.nis(z, h, r) else {
-            return (None, LdvOutcome::Gated { nis: f64::INFINITY });
-        };
-        // A NaN NIS fails the gate too.
-        if nis.is_nan() || nis > self.cfg.gate_nis {
-            self.counters.rejected += 1;
-            return (None, LdvOutcome::Gated { nis });
-        }
-        match self.kf.update(z, h, r) {
-            Some(out) => {
+        match self.kf.update_gated(z, h, r, self.cfg.gate_nis) {
+            Gated::Updated(out) => {
                 self.counters.updates += 1;
                 self.apply_cal(&out.dx);
                 (Some(out.dx), LdvOutcome::Updated { nis: out.nis })
             }
-            None => (None, LdvOutcome::Gated { nis }),
+            Gated::Rejected { nis } => {
+                self.counters.rejected += 1;
+                (None, LdvOutcome::Gated { nis })
+            }
+            Gated::Singular => (None, LdvOutcome::Gated { nis: f64::INFINITY }),
         }
     }
 
@@ -207,7 +230,9 @@ impl LdvFilter {
         h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
             .copy_from(&Mat3::identity());
         let r = Mat3::identity() * sigma_mps.powi(2);
-        let out = self.kf.update(v_n, &h, &r)?;
+        let Gated::Updated(out) = self.kf.update_gated(v_n, &h, &r, f64::INFINITY) else {
+            return None;
+        };
         self.counters.zupts += 1;
         self.apply_cal(&out.dx);
         Some(out.dx)

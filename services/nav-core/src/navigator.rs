@@ -10,7 +10,7 @@ use crate::align::{self, feedback};
 use crate::calib::LdvCalibration;
 use crate::earth;
 use crate::error::NavError;
-use crate::error_model::{self, Mat15};
+use crate::error_model;
 use crate::idx;
 use crate::ins::{check_imu, Ins, InsConfig, Phase};
 use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvFilterConfig, LdvOutcome, XVec};
@@ -91,7 +91,8 @@ const QUEUE: usize = 8;
 struct Aided {
     sd: Strapdown,
     filt: LdvFilter,
-    qc: Mat15,
+    /// Diagonal of the continuous process noise, eq. (F.7).
+    qc_diag: nalgebra::SVector<f64, { idx::N_SINS }>,
     bias_g_b: Vec3,
     bias_a_b: Vec3,
     prev: NavState,
@@ -176,7 +177,7 @@ impl Navigator {
                     prev: *sd.state(),
                     sd,
                     filt: LdvFilter::new(&p15, self.cfg.ldv),
-                    qc: error_model::q_continuous(&self.cfg.ldv.noise),
+                    qc_diag: error_model::q_continuous(&self.cfg.ldv.noise).diagonal(),
                     bias_g_b: st.bias_g_b,
                     bias_a_b: st.bias_a_b,
                     dt_s: s.dt_s,
@@ -201,8 +202,8 @@ impl Navigator {
         let s0 = a.prev;
         let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
         let f = error_model::f_matrix(&s0.c_nb(), &s0.v_n, &s0.pos, &f_n);
-        let (phi, qd) = error_model::discretise(&f, &a.qc, inc.dt_s);
-        a.filt.propagate(&phi, &qd);
+        let (g, qd) = error_model::discretise_structured(&f, &a.qc_diag, inc.dt_s);
+        a.filt.propagate_structured(&g, &qd);
         a.dt_s = inc.dt_s;
         a.w_prev_b = a.w_cur_b;
         a.w_cur_b = inc.d_theta_b / inc.dt_s;

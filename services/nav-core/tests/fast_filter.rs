@@ -1,0 +1,105 @@
+//! The optimised filter equals the plain dense one: the structured
+//! discretisation and propagation (eq. (F.8')/(L.11')) and the O(N^2 M)
+//! Joseph update (K.4') give the same matrices as the dense reference
+//! implementations, kept for this test, within 1e-9 relative over a
+//! simulated drive (measured: far smaller; printed).
+use nalgebra::{SMatrix, SVector};
+use nav_core::error_model::{self, ImuNoise, Mat15};
+use nav_core::idx;
+use nav_core::kf::{Gated, Kf};
+use nav_core::ldv_filter::{LdvFilter, LdvFilterConfig};
+use nav_core::mech::Strapdown;
+use nav_core::NavState;
+use nav_sim::{drives, simulate, SimConfig};
+use rand::{Rng, SeedableRng};
+
+fn rel(a: &SMatrix<f64, { idx::N }, { idx::N }>, b: &SMatrix<f64, { idx::N }, { idx::N }>) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+#[test]
+fn process_noise_is_diagonal() {
+    let q = error_model::q_continuous(&ImuNoise::navigation_grade());
+    assert_eq!(q, Mat15::from_diagonal(&q.diagonal()));
+}
+
+#[test]
+fn structured_propagation_matches_dense_over_a_drive() {
+    let rec = simulate(&drives::short_drive(5.0, 30.0), &SimConfig::paper(3));
+    let t0 = &rec.truth[0];
+    let mut sd = Strapdown::new(NavState {
+        t_s: 0.0,
+        q_nb: nalgebra::UnitQuaternion::from_matrix(&t0.c_nb),
+        v_n: t0.v_b_n,
+        pos: t0.pos_b,
+    });
+    let qc = error_model::q_continuous(&ImuNoise::navigation_grade());
+    let qd_diag = qc.diagonal();
+    // A realistic start: the alignment's SINS covariance and the prior.
+    let mut p15 = Mat15::zeros();
+    for (i, s) in [
+        1e-4, 1e-4, 1e-3, 1e-2, 1e-2, 1e-2, 1e-7, 1e-7, 1.0, 1e-7, 1e-7, 1e-7, 1e-4, 1e-4, 1e-4,
+    ]
+    .iter()
+    .enumerate()
+    {
+        p15[(i, i)] = s * s;
+    }
+    let mut dense = LdvFilter::new(&p15, LdvFilterConfig::default());
+    let mut fast = dense.clone();
+    let (mut worst_phi, mut worst_qd, mut worst_p) = (0.0f64, 0.0f64, 0.0f64);
+    for inc in &rec.imu {
+        let s = *sd.state();
+        sd.update(inc);
+        let f_n = s.c_nb() * inc.d_v_b / inc.dt_s;
+        let f = error_model::f_matrix(&s.c_nb(), &s.v_n, &s.pos, &f_n);
+        let (phi, qd) = error_model::discretise(&f, &qc, inc.dt_s);
+        let (g, qd_s) = error_model::discretise_structured(&f, &qd_diag, inc.dt_s);
+        let mut phi_s = Mat15::identity();
+        let mut top = phi_s.fixed_rows_mut::<{ idx::N_DYN }>(0);
+        top += g;
+        worst_phi = worst_phi.max((phi_s - phi).norm() / phi.norm());
+        worst_qd = worst_qd.max((qd_s - qd).norm() / qd.norm());
+        dense.propagate(&phi, &qd);
+        fast.propagate_structured(&g, &qd_s);
+        worst_p = worst_p.max(rel(fast.covariance(), dense.covariance()));
+    }
+    println!(
+        "{} epochs: worst relative difference Phi {worst_phi:.1e}, Qd {worst_qd:.1e}, P {worst_p:.1e}",
+        rec.imu.len()
+    );
+    assert!(worst_phi < 1e-12 && worst_qd < 1e-12);
+    assert!(worst_p < 1e-9);
+}
+
+#[test]
+fn rank3_joseph_update_matches_dense_joseph() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut worst = 0.0f64;
+    for trial in 0..200 {
+        let a = SMatrix::<f64, { idx::N }, { idx::N }>::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+        let scale =
+            SVector::<f64, { idx::N }>::from_fn(|_, _| 10f64.powf(rng.gen_range(-6.0..0.0)));
+        let p0 = SMatrix::<f64, { idx::N }, { idx::N }>::from_diagonal(&scale)
+            * (a * a.transpose() + SMatrix::identity() * 1e-3)
+            * SMatrix::<f64, { idx::N }, { idx::N }>::from_diagonal(&scale);
+        let h = SMatrix::<f64, 3, { idx::N }>::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+        let r = SMatrix::<f64, 3, 3>::from_diagonal(&nalgebra::Vector3::from_fn(|_, _| {
+            10f64.powf(rng.gen_range(-8.0..-2.0))
+        }));
+        let z = nalgebra::Vector3::from_fn(|_, _| rng.gen_range(-1e-3..1e-3));
+        let mut dense = Kf::new(p0);
+        let mut fast = Kf::new(p0);
+        let d = dense.update(&z, &h, &r).expect("regular");
+        let Gated::Updated(f) = fast.update_gated(&z, &h, &r, f64::INFINITY) else {
+            panic!("trial {trial}: not updated")
+        };
+        let e = rel(&fast.p, &dense.p);
+        worst = worst.max(e);
+        assert!(e < 1e-9, "trial {trial}: P differs by {e:e}");
+        assert!((f.dx - d.dx).norm() <= 1e-9 * d.dx.norm());
+        assert!((f.nis - d.nis).abs() <= 1e-9 * d.nis.abs());
+        assert_eq!(fast.p, fast.p.transpose());
+    }
+    println!("200 updates: worst relative difference of P {worst:.1e}");
+}
