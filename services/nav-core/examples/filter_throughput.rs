@@ -1,8 +1,9 @@
 //! Bench binary: cost per IMU epoch of the whole navigator (mechanisation,
 //! covariance propagation, 3-D LDV/NHC update at 100 Hz, feedback) on the
 //! simulated 40-minute paper drive, alignment and navigation timed apart.
-//! `cargo run --release -p nav-core --example filter_throughput [-- REPEATS]`
-//! (also the target for `valgrind --tool=callgrind` and `perf record`).
+//! `cargo run --release -p nav-core --example filter_throughput [-- REPEATS [short]]`
+//! (`short`: the 6.5-minute drive with a 60 s static start, for
+//! `valgrind --tool=callgrind --toggle-collect='*Navigator*push_*'`).
 use nav_core::navigator::{LdvSample, Navigator, NavigatorConfig};
 use nav_core::{InsConfig, Phase};
 use nav_sim::{drives, simulate, SimConfig};
@@ -10,8 +11,14 @@ use std::time::Instant;
 
 fn main() {
     let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(3);
+    let short = std::env::args().nth(2).is_some_and(|a| a == "short");
     let cfg = SimConfig::paper(1);
-    let rec = simulate(&drives::paper_drive(30.0), &cfg);
+    let (profile, static_s) = if short {
+        (drives::short_drive(60.0, 30.0), 60.0)
+    } else {
+        (drives::paper_drive(30.0), 900.0)
+    };
+    let rec = simulate(&profile, &cfg);
     let ldv: Vec<LdvSample> = rec
         .ldv
         .iter()
@@ -21,7 +28,8 @@ fn main() {
     let (mut n_align, mut n_nav) = (0usize, 0usize);
     for _ in 0..repeats {
         let mut ins = InsConfig::new(cfg.start);
-        ins.static_s = 900.0;
+        ins.static_s = static_s;
+        ins.coarse_s = (static_s / 15.0).clamp(1.0, 60.0);
         let mut nav = Navigator::new(NavigatorConfig { ins, ldv: Default::default() }).unwrap();
         let (mut j, mut k_nav) = (0, rec.imu.len());
         let t0 = Instant::now();
