@@ -10,7 +10,10 @@ use nav_sim::{drives, simulate, SimConfig};
 use std::time::Instant;
 
 fn main() {
-    let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(3);
+    let repeats: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(3);
     let short = std::env::args().nth(2).is_some_and(|a| a == "short");
     let cfg = SimConfig::paper(1);
     let (profile, static_s) = if short {
@@ -22,7 +25,10 @@ fn main() {
     let ldv: Vec<LdvSample> = rec
         .ldv
         .iter()
-        .map(|l| LdvSample { t_s: l.t_s, speed_mps: l.speed_mps })
+        .map(|l| LdvSample {
+            t_s: l.t_s,
+            speed_mps: l.speed_mps,
+        })
         .collect();
     let mut best = (f64::INFINITY, f64::INFINITY);
     let (mut n_align, mut n_nav) = (0usize, 0usize);
@@ -30,7 +36,11 @@ fn main() {
         let mut ins = InsConfig::new(cfg.start);
         ins.static_s = static_s;
         ins.coarse_s = (static_s / 15.0).clamp(1.0, 60.0);
-        let mut nav = Navigator::new(NavigatorConfig { ins, ldv: Default::default() }).unwrap();
+        let mut nav = Navigator::new(NavigatorConfig {
+            ins,
+            ldv: Default::default(),
+        })
+        .unwrap();
         let (mut j, mut k_nav) = (0, rec.imu.len());
         let t0 = Instant::now();
         let mut t_nav = t0;

@@ -2,6 +2,7 @@
 //! states `[phi, dv, dp, eps, nabla]` (see [`crate::idx`]), continuous F,
 //! noise input, and discretisation. Derivation: `docs/error-model.md` (F.1)-(F.9).
 use crate::earth;
+use crate::gemm::gemm_acc;
 use crate::idx::{self, at};
 use crate::rotation::skew;
 use crate::types::{Geodetic, Mat3, Vec3};
@@ -182,28 +183,62 @@ pub fn discretise_structured(
             .all(|&x| x == 0.0),
         "bias rows of F must be zero"
     );
+    const D: usize = idx::N_DYN;
+    const S: usize = idx::N_SINS;
     // Top rows of F dt; its bias rows are zero, so (F dt)^2 = top[:, dyn] * top.
-    let top: Gdyn = f.fixed_rows::<{ idx::N_DYN }>(0) * dt;
-    let g: Gdyn = top + 0.5 * (top.fixed_columns::<{ idx::N_DYN }>(0) * top);
+    let top: Gdyn = f.fixed_rows::<D>(0) * dt;
+    let mut g: Gdyn = top;
+    gemm_acc(
+        D,
+        D,
+        S,
+        0.5,
+        top.as_slice(),
+        D,
+        top.as_slice(),
+        1,
+        D,
+        g.as_mut_slice(),
+        D,
+    );
     // G Qc: column j of G scaled by qc_j.
     let mut gq = g;
-    for (j, mut col) in gq.column_iter_mut().enumerate() {
-        col *= qc_diag[j];
+    for (col, q) in gq.as_mut_slice().chunks_exact_mut(D).zip(qc_diag.iter()) {
+        for x in col {
+            *x *= q;
+        }
     }
-    let mut qd = Mat15::from_diagonal(&(qc_diag * dt));
     let half = 0.5 * dt;
-    let gqg = gq * g.transpose();
-    {
-        let mut rows = qd.fixed_rows_mut::<{ idx::N_DYN }>(0);
-        rows += half * gq;
+    // G Qc G^T (B = G^T).
+    let mut gqg = SMatrix::<f64, D, D>::zeros();
+    gemm_acc(
+        D,
+        S,
+        D,
+        1.0,
+        gq.as_slice(),
+        D,
+        g.as_slice(),
+        D,
+        1,
+        gqg.as_mut_slice(),
+        D,
+    );
+    // Qd = Qc dt + (G Qc + (G Qc)^T + G Qc G^T) dt / 2, on slices (column-major).
+    let mut qd = Mat15::zeros();
+    let (q, gqs, gqgs) = (qd.as_mut_slice(), gq.as_slice(), gqg.as_slice());
+    for j in 0..S {
+        q[j + j * S] = qc_diag[j] * dt;
+        for i in 0..D {
+            let x = half * gqs[i + j * D];
+            q[i + j * S] += x;
+            q[j + i * S] += x;
+        }
     }
-    {
-        let mut cols = qd.fixed_columns_mut::<{ idx::N_DYN }>(0);
-        cols += half * gq.transpose();
-    }
-    {
-        let mut blk = qd.fixed_view_mut::<{ idx::N_DYN }, { idx::N_DYN }>(0, 0);
-        blk += half * gqg;
+    for j in 0..D {
+        for i in 0..D {
+            q[i + j * S] += half * gqgs[i + j * D];
+        }
     }
     (g, qd)
 }

@@ -1,6 +1,7 @@
 //! A fixed-size error-state Kalman filter core: covariance propagation and the
 //! Joseph-form measurement update, generic over state and measurement sizes.
 //! Equations (K.1)-(K.4) in `docs/filter.md`.
+use crate::gemm::gemm_acc;
 use nalgebra::{SMatrix, SVector};
 
 /// Covariance and the operations on it. The error state itself is kept at
@@ -91,8 +92,22 @@ impl<const N: usize> Kf<N> {
         r: &SMatrix<f64, M, M>,
         gate: f64,
     ) -> Gated<N> {
-        let u = h * self.p;
-        let s = u * h.transpose() + r;
+        // U^T = P H^T (P symmetric; B = H^T: B[(k, j)] = H[(j, k)]).
+        let mut ut = SMatrix::<f64, N, M>::zeros();
+        gemm_acc(
+            N,
+            N,
+            M,
+            1.0,
+            self.p.as_slice(),
+            N,
+            h.as_slice(),
+            M,
+            1,
+            ut.as_mut_slice(),
+            N,
+        );
+        let s = h * ut + r;
         let Some(s_inv) = s.try_inverse() else {
             return Gated::Singular;
         };
@@ -101,12 +116,34 @@ impl<const N: usize> Kf<N> {
         if nis.is_nan() || nis > gate {
             return Gated::Rejected { nis };
         }
-        let k = u.transpose() * s_inv; // eq. (K.2), P symmetric
+        let k = ut * s_inv; // eq. (K.2)
         let dx = k * z; // eq. (K.3)
-        let ku = k * u;
-        let ksk = (k * s) * k.transpose();
-        self.p += ksk - ku - ku.transpose(); // eq. (K.4')
-        self.symmetrise();
+                        // eq. (K.4'): P - K U - (K U)^T + K S K^T = P + X + X^T with
+                        // X = K W, W = S K^T / 2 - U; W^T = (K S) / 2 - U^T.
+        let wt = 0.5 * (k * s) - ut;
+        let mut x = SMatrix::<f64, N, N>::zeros();
+        gemm_acc(
+            N,
+            M,
+            N,
+            1.0,
+            k.as_slice(),
+            N,
+            wt.as_slice(),
+            N,
+            1,
+            x.as_mut_slice(),
+            N,
+        );
+        // P += X + X^T, upper triangle mirrored (P is symmetric on entry).
+        let (ps, xs) = (self.p.as_mut_slice(), x.as_slice());
+        for j in 0..N {
+            for i in 0..=j {
+                let v = ps[i + j * N] + (xs[i + j * N] + xs[j + i * N]);
+                ps[i + j * N] = v;
+                ps[j + i * N] = v;
+            }
+        }
         Gated::Updated(UpdateOutcome { dx, nis })
     }
 

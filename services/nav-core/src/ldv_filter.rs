@@ -2,6 +2,7 @@
 //! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
 use crate::calib::{CalibrationSigma, LdvCalibration, LdvModelKind};
 use crate::error_model::{Gdyn, ImuNoise, Mat15};
+use crate::gemm::gemm_acc;
 use crate::idx::{self, at};
 use crate::kf::{Gated, Kf};
 use crate::ldv_meas::{HMat, MeasOptions};
@@ -171,24 +172,77 @@ impl LdvFilter {
     /// first 15 rows of P (9x15x25), `E P E^T` one 9x15x9 product. Same
     /// result as [`LdvFilter::propagate`] to rounding (tested).
     pub fn propagate_structured(&mut self, g: &Gdyn, qd: &Mat15) {
+        const D: usize = idx::N_DYN;
+        const S: usize = idx::N_SINS;
+        const N: usize = idx::N;
         let p = &mut self.kf.p;
-        let gp: SMatrix<f64, { idx::N_DYN }, { idx::N }> = g * p.fixed_rows::<{ idx::N_SINS }>(0);
-        let gpg = gp.fixed_columns::<{ idx::N_SINS }>(0) * g.transpose();
-        {
-            let mut rows = p.fixed_rows_mut::<{ idx::N_DYN }>(0);
-            rows += gp;
+        // E P = G P[0..15, :] (B = P: rows stride 1, columns stride N).
+        let mut gp = SMatrix::<f64, D, N>::zeros();
+        gemm_acc(
+            D,
+            S,
+            N,
+            1.0,
+            g.as_slice(),
+            D,
+            p.as_slice(),
+            1,
+            N,
+            gp.as_mut_slice(),
+            D,
+        );
+        // E P E^T = (E P)[:, 0..15] G^T (B = G^T: B[(k, j)] = G[(j, k)]).
+        let mut gpg = SMatrix::<f64, D, D>::zeros();
+        gemm_acc(
+            D,
+            S,
+            D,
+            1.0,
+            gp.as_slice(),
+            D,
+            g.as_slice(),
+            D,
+            1,
+            gpg.as_mut_slice(),
+            D,
+        );
+        // P += E P + (E P)^T + E P E^T + Qd, upper triangle computed and
+        // mirrored (P is symmetric on entry, so the result is exactly
+        // symmetric without a separate pass), region by region:
+        // E P is zero below row D, Qd outside the SINS block.
+        let (ps, gps, gpgs, qds) = (
+            p.as_mut_slice(),
+            gp.as_slice(),
+            gpg.as_slice(),
+            qd.as_slice(),
+        );
+        let mut add = |i: usize, j: usize, d: f64| {
+            let v = ps[i + j * N] + d;
+            ps[i + j * N] = v;
+            ps[j + i * N] = v;
+        };
+        for j in 0..D {
+            for i in 0..=j {
+                add(
+                    i,
+                    j,
+                    gps[i + j * D] + gps[j + i * D] + gpgs[i + j * D] + qds[i + j * S],
+                );
+            }
         }
-        {
-            let mut cols = p.fixed_columns_mut::<{ idx::N_DYN }>(0);
-            cols += gp.transpose();
+        for j in D..S {
+            for i in 0..D {
+                add(i, j, gps[i + j * D] + qds[i + j * S]);
+            }
+            for i in D..=j {
+                add(i, j, qds[i + j * S]);
+            }
         }
-        {
-            let mut blk = p.fixed_view_mut::<{ idx::N_DYN }, { idx::N_DYN }>(0, 0);
-            blk += gpg;
+        for j in S..N {
+            for i in 0..D {
+                add(i, j, gps[i + j * D]);
+            }
         }
-        let mut a = p.fixed_view_mut::<{ idx::N_SINS }, { idx::N_SINS }>(0, 0);
-        a += qd;
-        self.kf.symmetrise();
     }
 
     /// Reference propagation (dense SINS block), eq. (L.11):

@@ -40,6 +40,7 @@ pub mod dr;
 pub mod earth;
 pub mod error;
 pub mod error_model;
+pub mod gemm;
 pub mod idx;
 pub mod ins;
 pub mod kf;
