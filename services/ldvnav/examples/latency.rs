@@ -1,0 +1,153 @@
+//! Bench binary: latency through the running system at real-time rates.
+//! Both drivers replay a recording at 1x into fusiond; this process
+//! subscribes (event-driven, WaitSet) to the drivers' raw IMU/LDV samples
+//! (one iceoryx2 hop: driver -> here) and to fusiond's `nav` and `velocity`
+//! (driver -> fusiond -> here). Latency = receipt time here - the sample's
+//! `t_ns` (the driver's publication time, CLOCK_MONOTONIC; in replay that is
+//! the moment it published). Prints median, p99, max per path.
+//! `cargo run --release -p ldvnav --example latency [-- SECONDS]` (default 510:
+//! a 60 s stand then 450 s straight, 102 000 IMU samples).
+use driver_common::{
+    attach, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings, Wakeable,
+};
+use ldvnav::pipeline::{Bins, System};
+use ldvnav_types::{service, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
+use nav_sim::{drives, simulate, SimConfig};
+use std::time::Duration;
+
+fn stats(name: &str, v: &mut [u64]) {
+    if v.is_empty() {
+        println!("{name:<38} no samples");
+        return;
+    }
+    v.sort_unstable();
+    let q = |p: f64| v[((v.len() - 1) as f64 * p) as usize] as f64 / 1000.0;
+    println!(
+        "{name:<38} n {:>7}  median {:>8.1} us  p99 {:>8.1} us  max {:>9.1} us",
+        v.len(),
+        q(0.5),
+        q(0.99),
+        *v.last().unwrap() as f64 / 1000.0
+    );
+}
+
+fn main() -> anyhow::Result<()> {
+    let secs: f64 = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(510.0);
+    let dir = tempfile::tempdir()?;
+    let cfg = SimConfig::paper(1);
+    let rec = simulate(
+        &drives::straight_drive(60.0, (secs - 80.0).max(10.0), 30.0),
+        &cfg,
+    );
+    let (imu_csv, ldv_csv) = (dir.path().join("imu.csv"), dir.path().join("ldv.csv"));
+    nav_io::write_imu_csv(&imu_csv, &rec.imu)?;
+    let rows: Vec<nav_io::LdvRow> = rec
+        .ldv
+        .iter()
+        .map(|l| nav_io::LdvRow {
+            t_s: l.t_s,
+            speed_mps: l.speed_mps,
+        })
+        .collect();
+    nav_io::write_ldv_csv(&ldv_csv, &rows)?;
+    let prefix = format!("ldvlat{}_", std::process::id());
+    let mut sys = System::new(Bins::locate()?, &dir.path().join("p"), &prefix)?;
+    let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
+    let (cd, cap) = (dir.path().join("imu.candump"), dir.path().join("ldv.cap"));
+    sys.spawn(
+        "e1",
+        "imu-can-driver",
+        &["encode", "--imu", &s(&imu_csv), "--out", &s(&cd)],
+        false,
+    )?;
+    sys.spawn(
+        "e2",
+        "ldv-serial-driver",
+        &["encode", "--ldv", &s(&ldv_csv), "--out", &s(&cap)],
+        false,
+    )?;
+    sys.wait("e1", Duration::from_secs(120))?;
+    sys.wait("e2", Duration::from_secs(120))?;
+    let conf = dir.path().join("f.toml");
+    std::fs::write(
+        &conf,
+        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 55.0\n",
+    )?;
+    sys.spawn("fusiond", "fusiond", &["--config", &s(&conf)], true)?;
+
+    let me = node(&IpcSettings {
+        node_name: "latency-bench".into(),
+        prefix: prefix.clone(),
+        root: None,
+    })?;
+    let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
+    let ldv = EventSubscriber::<LdvSample>::new(&me, service::LDV, service::LDV_EVENT)?;
+    let nav = EventSubscriber::<NavStateMsg>::new(&me, service::NAV, service::NAV_EVENT)?;
+    let vel = EventSubscriber::<VelocityMsg>::new(&me, service::VELOCITY, service::VELOCITY_EVENT)?;
+    let ws = waitset()?;
+    let g = [
+        attach(&ws, &imu)?,
+        attach(&ws, &ldv)?,
+        attach(&ws, &nav)?,
+        attach(&ws, &vel)?,
+    ];
+    let att: [(&_, &dyn Wakeable); 4] =
+        [(&g[0], &imu), (&g[1], &ldv), (&g[2], &nav), (&g[3], &vel)];
+    sys.spawn(
+        "imu",
+        "imu-can-driver",
+        &["run", "--replay", &s(&cd), "--speed", "1"],
+        false,
+    )?;
+    sys.spawn(
+        "ldv",
+        "ldv-serial-driver",
+        &["run", "--replay", &s(&cap), "--speed", "1"],
+        false,
+    )?;
+    println!(
+        "replaying {:.0} s at 1x ({} IMU, {} LDV samples) ...",
+        rec.imu.len() as f64 / 200.0,
+        rec.imu.len(),
+        rec.ldv.len()
+    );
+    let (mut l_imu, mut l_ldv, mut l_nav, mut l_vel) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let end =
+        std::time::Instant::now() + Duration::from_secs_f64(rec.imu.len() as f64 / 200.0 + 5.0);
+    while std::time::Instant::now() < end {
+        if !wait_once(&ws, &att, Duration::from_millis(100)) {
+            break;
+        }
+        while let Some(m) = imu.receive()? {
+            l_imu.push(monotonic_ns().saturating_sub(m.t_ns));
+        }
+        while let Some(m) = ldv.receive()? {
+            l_ldv.push(monotonic_ns().saturating_sub(m.t_ns));
+        }
+        while let Some(m) = nav.receive()? {
+            l_nav.push(monotonic_ns().saturating_sub(m.source_t_ns));
+        }
+        while let Some(m) = vel.receive()? {
+            l_vel.push(monotonic_ns().saturating_sub(m.source_t_ns));
+        }
+    }
+    sys.stop("fusiond", Duration::from_secs(10))?;
+    println!("one hop (driver -> this process):");
+    stats("  IMU sample", &mut l_imu);
+    stats("  LDV sample", &mut l_ldv);
+    println!("through fusiond (driver -> fusiond -> this process):");
+    stats("  IMU sample -> nav (incl. the LDV hold)", &mut l_nav);
+    stats("  LDV sample -> velocity", &mut l_vel);
+    println!(
+        "lost: imu {}, ldv {}, nav {}, velocity {}",
+        imu.seq().lost,
+        ldv.seq().lost,
+        nav.seq().lost,
+        vel.seq().lost
+    );
+    Ok(())
+}
