@@ -3,45 +3,18 @@
 //! takes the messages; no I/O, IPC or clock reads here. Rules:
 //! docs/services.md ("Input checks", "Input order", "Gaps", "Degraded modes").
 use crate::config::{model_kind, FusionConfig};
+use crate::inputs::{imu_ok, ldv_ok};
+pub use crate::inputs::{ImuIn, LdvIn};
 use crate::msgs;
-use crate::reorder::{MergeConfig, Merger, Released, Timed};
+use crate::reorder::{MergeConfig, Merger, Released};
 use crate::FusionError;
-use ldvnav_types::{alarms, imu_flags, ldv_flags, nav_flags, ImuSample, LdvSample};
+use ldvnav_types::{alarms, nav_flags, ImuSample, LdvSample};
 use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvOutcome;
 use nav_core::navigator::{LdvSample as NavLdv, Navigator, NavigatorConfig, NavigatorState};
 use nav_core::stationary::{StationaryConfig, StationaryDetector};
 use nav_core::{ImuIncrement, Phase, Vec3};
 use std::collections::VecDeque;
-
-/// An IMU sample on the navigation time base.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImuIn {
-    /// Navigation time, µs.
-    pub t_us: i64,
-    /// The sample.
-    pub s: ImuSample,
-}
-
-/// An LDV reading on the navigation time base.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LdvIn {
-    /// Navigation time, µs.
-    pub t_us: i64,
-    /// The sample.
-    pub s: LdvSample,
-}
-
-impl Timed for ImuIn {
-    fn t_us(&self) -> i64 {
-        self.t_us
-    }
-}
-impl Timed for LdvIn {
-    fn t_us(&self) -> i64 {
-        self.t_us
-    }
-}
 
 /// A message to publish (sequence number and publication time still to fill).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,10 +45,6 @@ pub struct EngineCounters {
     /// LDV readings that came before the first IMU sample.
     pub before_imu: u64,
 }
-
-/// Largest plausible rate (rad/s) and specific force (m/s^2) of a car's IMU.
-const MAX_RATE: f64 = 10.0;
-const MAX_FORCE: f64 = 200.0;
 
 /// The engine.
 pub struct Fusion {
@@ -155,24 +124,10 @@ impl Fusion {
         })
     }
 
-    fn imu_ok(s: &ImuSample) -> bool {
-        let fin = |a: &[f64; 3]| a.iter().all(|x| x.is_finite());
-        let norm = |a: &[f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        s.flags & imu_flags::VALID != 0
-            && s.flags & imu_flags::DEVICE_FAULT == 0
-            && s.dt_s.is_finite()
-            && s.dt_s > 0.0
-            && s.dt_s <= 0.1
-            && fin(&s.d_theta_rad)
-            && fin(&s.d_v_mps)
-            && norm(&s.d_theta_rad) <= MAX_RATE * s.dt_s
-            && norm(&s.d_v_mps) <= MAX_FORCE * s.dt_s
-    }
-
     /// Offer an IMU sample received at `now_ns`.
     pub fn push_imu(&mut self, s: &ImuSample, now_ns: u64) {
         self.last_imu_rx_ns = Some(now_ns);
-        if !Self::imu_ok(s) {
+        if !imu_ok(s) {
             self.counters.invalid += 1;
             return;
         }
@@ -186,14 +141,7 @@ impl Fusion {
     /// Offer an LDV reading received at `now_ns`.
     pub fn push_ldv(&mut self, s: &LdvSample, now_ns: u64) {
         self.last_ldv_rx_ns = Some(now_ns);
-        // A valid reading with a low Doppler signal is a standstill reading
-        // when it is (near) zero; at speed it means the beam lost the road.
-        let low = s.flags & ldv_flags::LOW_SIGNAL != 0
-            && s.speed_mps.abs() >= self.nav_cfg.ldv.min_speed_mps;
-        let ok = s.flags & ldv_flags::VALID != 0
-            && !low
-            && s.speed_mps.is_finite()
-            && s.speed_mps.abs() < 100.0;
+        let ok = ldv_ok(s, self.nav_cfg.ldv.min_speed_mps);
         if !ok {
             self.counters.invalid += 1;
             return;

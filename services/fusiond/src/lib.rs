@@ -8,6 +8,7 @@
 
 pub mod config;
 pub mod engine;
+pub mod inputs;
 pub mod msgs;
 pub mod persist;
 pub mod reorder;
