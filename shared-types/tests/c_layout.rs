@@ -3,14 +3,12 @@
 //! compared with `size_of` / `offset_of!` here. Without a C compiler the test
 //! says SKIPPED loudly.
 use ldvnav_types::{DriverStatus, ImuSample, LdvSample, SCHEMA_VERSION};
-use std::io::Write;
 use std::mem::{offset_of, size_of};
+
+mod common;
 
 #[test]
 fn c_header_matches_rust_layout() {
-    let dir = tempfile::tempdir().unwrap();
-    let inc = concat!(env!("CARGO_MANIFEST_DIR"), "/include");
-    let src = dir.path().join("layout.c");
     let prog = r#"
 #include <stdio.h>
 #include <stddef.h>
@@ -28,43 +26,9 @@ int main(void) {
   return 0;
 }
 "#;
-    std::fs::write(&src, prog).unwrap();
-    let exe = dir.path().join("layout");
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let out = match std::process::Command::new(&cc)
-        .args([
-            "-std=c99",
-            "-Wall",
-            "-Werror",
-            "-I",
-            inc,
-            src.to_str().unwrap(),
-            "-o",
-            exe.to_str().unwrap(),
-        ])
-        .output()
-    {
-        Ok(o) => o,
-        Err(e) => {
-            let _ = writeln!(
-                std::io::stderr(),
-                "\n!! SKIPPED C header layout test: no C compiler '{cc}': {e}\n"
-            );
-            return;
-        }
+    let Some(c) = common::run_c(prog, "C header layout test") else {
+        return;
     };
-    assert!(
-        out.status.success(),
-        "C compile failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text =
-        String::from_utf8(std::process::Command::new(&exe).output().unwrap().stdout).unwrap();
-    let c: std::collections::HashMap<&str, usize> = text
-        .lines()
-        .map(|l| l.split_once(' ').unwrap())
-        .map(|(k, v)| (k, v.parse().unwrap()))
-        .collect();
     let want: Vec<(&str, usize)> = vec![
         ("schema", SCHEMA_VERSION as usize),
         ("ldvnav_imu_sample_t", size_of::<ImuSample>()),

@@ -2,8 +2,9 @@
 //! field: the C program is generated from the same field lists the Rust side
 //! checks with `offset_of!`. Without a C compiler the test says SKIPPED loudly.
 use ldvnav_types::{CalibrationMsg, DrMsg, FusionStatus, NavStateMsg, VelocityMsg};
-use std::io::Write;
 use std::mem::{offset_of, size_of};
+
+mod common;
 
 /// (C type, Rust size, [(field, Rust offset)]).
 type Layout = (&'static str, usize, Vec<(&'static str, usize)>);
@@ -142,40 +143,9 @@ fn c_header_service_messages_match_rust_layout() {
         }
     }
     prog += "  return 0;\n}\n";
-    let dir = tempfile::tempdir().unwrap();
-    let src = dir.path().join("layout.c");
-    std::fs::write(&src, prog).unwrap();
-    let exe = dir.path().join("layout");
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let inc = concat!(env!("CARGO_MANIFEST_DIR"), "/include");
-    let out = match std::process::Command::new(&cc)
-        .args(["-std=c99", "-Wall", "-Werror", "-I", inc])
-        .arg(&src)
-        .arg("-o")
-        .arg(&exe)
-        .output()
-    {
-        Ok(o) => o,
-        Err(e) => {
-            let _ = writeln!(
-                std::io::stderr(),
-                "\n!! SKIPPED C header service-message layout test: no C compiler '{cc}': {e}\n"
-            );
-            return;
-        }
+    let Some(c) = common::run_c(&prog, "C header service-message layout test") else {
+        return;
     };
-    assert!(
-        out.status.success(),
-        "C compile failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text =
-        String::from_utf8(std::process::Command::new(&exe).output().unwrap().stdout).unwrap();
-    let c: std::collections::HashMap<String, usize> = text
-        .lines()
-        .map(|l| l.split_once(' ').unwrap())
-        .map(|(k, v)| (k.to_string(), v.parse().unwrap()))
-        .collect();
     // The sizes docs/messages.md states.
     let sizes: Vec<usize> = ls.iter().map(|l| l.1).collect();
     assert_eq!(sizes, [144, 248, 216, 152, 120], "update docs/messages.md");
