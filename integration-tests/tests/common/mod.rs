@@ -143,15 +143,5 @@ pub fn finish(sys: &mut System, timeout: Duration) {
 
 /// The simulator's true calibration in message order.
 pub fn truth(rec: &Recording) -> [f64; 8] {
-    let c = &rec.config;
-    [
-        c.ldv.phi_x,
-        c.ldv.phi_z,
-        c.ldv.dk,
-        c.l_bg_m[0],
-        c.l_bg_m[1],
-        c.l_bg_m[2],
-        c.l_mg_m[0],
-        c.l_mg_m[2],
-    ]
+    rec.config.true_calibration()
 }

@@ -102,16 +102,7 @@ fn engine_calibrates_and_is_independent_of_arrival_order() {
         "{} vs {after}",
         vels.len()
     );
-    let truth = [
-        rec.config.ldv.phi_x,
-        rec.config.ldv.phi_z,
-        rec.config.ldv.dk,
-        rec.config.l_bg_m[0],
-        rec.config.l_bg_m[1],
-        rec.config.l_bg_m[2],
-        rec.config.l_mg_m[0],
-        rec.config.l_mg_m[2],
-    ];
+    let truth = rec.config.true_calibration();
     for i in 0..8 {
         let e = (cal.values[i] - truth[i]) / cal.sigma[i];
         println!(

@@ -86,16 +86,7 @@ fn last_calibration(log: &Logs) -> Option<CalibrationMsg> {
 pub fn print_calibration(log: &Logs, rec: &Recording) -> Result<()> {
     let c = last_calibration(log).context("no calibration message in the log")?;
     let cfg = &rec.config;
-    let truth = [
-        cfg.ldv.phi_x,
-        cfg.ldv.phi_z,
-        cfg.ldv.dk,
-        cfg.l_bg_m[0],
-        cfg.l_bg_m[1],
-        cfg.l_bg_m[2],
-        cfg.l_mg_m[0],
-        cfg.l_mg_m[2],
-    ];
+    let truth = cfg.true_calibration();
     let names = [
         "phi_x", "phi_z", "dk", "l_bg_x", "l_bg_y", "l_bg_z", "l_mg_x", "l_mg_z",
     ];

@@ -68,6 +68,22 @@ impl SimConfig {
         }
     }
 
+    /// The true calibration in the filter's state order (`nav_core::idx::CAL`,
+    /// also the order of `CalibrationMsg::values`): phi_x, phi_z, dk,
+    /// l_bg_m x, y, z, l_mg_m x, z.
+    pub fn true_calibration(&self) -> [f64; 8] {
+        [
+            self.ldv.phi_x,
+            self.ldv.phi_z,
+            self.ldv.dk,
+            self.l_bg_m[0],
+            self.l_bg_m[1],
+            self.l_bg_m[2],
+            self.l_mg_m[0],
+            self.l_mg_m[2],
+        ]
+    }
+
     /// The b-to-m rotation of this configuration.
     pub fn c_mb(&self) -> Mat3 {
         c_mb_from_misalignment(self.ldv.phi_x, self.ldv.phi_z)

@@ -27,16 +27,7 @@ pub const STRONG: [usize; 4] = [0, 1, 2, 4];
 
 /// True calibration in state order.
 pub fn truth8(c: &SimConfig) -> [f64; 8] {
-    [
-        c.ldv.phi_x,
-        c.ldv.phi_z,
-        c.ldv.dk,
-        c.l_bg_m[0],
-        c.l_bg_m[1],
-        c.l_bg_m[2],
-        c.l_mg_m[0],
-        c.l_mg_m[2],
-    ]
+    c.true_calibration()
 }
 
 /// Run a recording through a navigator with the given LDV configuration.
