@@ -3,6 +3,7 @@
 //! numbers samples and wakes subscribers through an event service, and the
 //! CLOCK_MONOTONIC reception clock.
 #![forbid(unsafe_code)]
+use iceoryx2::node::{NodeState, NodeView};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::update_connections::UpdateConnections;
@@ -10,9 +11,11 @@ use iceoryx2::prelude::*;
 use thiserror::Error;
 
 mod daemon;
+mod pace;
 mod sub;
 mod wait;
 pub use daemon::{init_logging, SystemdNotifier};
+pub use pace::{Due, ReplayPace};
 pub use sub::{EventSubscriber, SeqTracker, SeqVerdict, Sequenced};
 pub use wait::{attach, wait_once, waitset, Wakeable};
 
@@ -64,8 +67,7 @@ impl IpcSettings {
     }
 }
 
-/// Create the node; stale resources of crashed nodes with the same prefix are cleaned first.
-pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
+fn ipc_config(s: &IpcSettings) -> Result<Config, IpcError> {
     let mut config = Config::default();
     config.global.prefix = FileName::new(s.prefix.as_bytes()).map_err(|e| IpcError::Config {
         field: "ipc.prefix",
@@ -84,6 +86,12 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
         })?;
         config.global.set_root_path(&p);
     }
+    Ok(config)
+}
+
+/// Create the node; stale resources of crashed nodes with the same prefix are cleaned first.
+pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
+    let config = ipc_config(s)?;
     let name = NodeName::new(&s.node_name).map_err(|e| IpcError::Config {
         field: "ipc.node_name",
         reason: format!("{e:?}"),
@@ -96,6 +104,39 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
     // Dead-node cleanup: removes only resources whose owner process is gone.
     let _ = node.try_cleanup_dead_nodes();
     Ok(node)
+}
+
+/// The iceoryx2 nodes under one prefix, by state.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct NodeCensus {
+    /// Names of the nodes whose process is alive.
+    pub alive: Vec<String>,
+    /// Nodes whose process died without cleaning up (stale resources).
+    pub dead: usize,
+    /// Nodes that could not be judged (permissions, inconsistent files).
+    pub other: usize,
+}
+
+/// Count the nodes of the system under `s`'s prefix and root.
+pub fn census(s: &IpcSettings) -> Result<NodeCensus, IpcError> {
+    let config = ipc_config(s)?;
+    let mut c = NodeCensus::default();
+    Node::<ipc::Service>::list(&config, |state| {
+        match state {
+            NodeState::Alive(v) => c.alive.push(
+                v.details()
+                    .as_ref()
+                    .map(|d| d.name().as_str().to_string())
+                    .unwrap_or_default(),
+            ),
+            NodeState::Dead(_) => c.dead += 1,
+            _ => c.other += 1,
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(|e| IpcError::Node("list".into(), format!("{e:?}")))?;
+    c.alive.sort();
+    Ok(c)
 }
 
 /// Port factory of a publish-subscribe service with the system's QoS, the

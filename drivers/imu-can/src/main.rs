@@ -41,6 +41,11 @@ struct RunArgs {
     /// Replay pace: multiple of the recorded pace (0 = as fast as possible).
     #[arg(long)]
     speed: Option<f64>,
+    /// Common replay origin, CLOCK_MONOTONIC ns: the recording's zero (its
+    /// first second) plays then, so drivers replaying one drive stay aligned
+    /// and a restarted driver resumes where the others are.
+    #[arg(long)]
+    replay_origin_ns: Option<u64>,
 }
 
 #[derive(clap::Args)]
@@ -288,7 +293,7 @@ fn run(a: &RunArgs) -> Result<()> {
     };
     let mut src: Box<dyn FrameSource> = match &a.replay {
         Some(path) => Box::new(
-            Replay::open(path, cfg.replay_speed)
+            Replay::open(path, cfg.replay_speed, a.replay_origin_ns)
                 .with_context(|| format!("opening {}", path.display()))?,
         ),
         None => {
@@ -340,16 +345,18 @@ fn run(a: &RunArgs) -> Result<()> {
         ?s,
         published = sh.imu.next_seq,
         parse_errors = src.parse_errors(),
+        skipped = src.skipped(),
         "stopped"
     );
     println!(
-        "published {} samples ({} frames, {} CRC errors, {} incomplete, {} gaps, {} unparsable log lines)",
+        "published {} samples ({} frames, {} CRC errors, {} incomplete, {} gaps, {} unparsable log lines, {} log frames before the replay origin skipped)",
         sh.imu.next_seq,
         s.frames,
         s.crc_errors,
         s.incomplete,
         s.counter_gaps,
-        src.parse_errors()
+        src.parse_errors(),
+        src.skipped()
     );
     Ok(())
 }

@@ -4,7 +4,8 @@
 //! it, for as long as the source says.
 use crate::candump::{LogReader, RxFrame};
 use crate::live::LiveCan;
-use std::time::{Duration, Instant};
+use driver_common::{monotonic_ns, Due, ReplayPace};
+use std::time::Duration;
 
 /// What a poll yields.
 #[derive(Debug)]
@@ -33,6 +34,11 @@ pub trait FrameSource {
     fn parse_errors(&self) -> u64 {
         0
     }
+    /// Records of a recording skipped because a common replay origin had
+    /// already passed them when the driver started.
+    fn skipped(&self) -> u64 {
+        0
+    }
 }
 
 impl FrameSource for LiveCan {
@@ -55,12 +61,11 @@ impl FrameSource for LiveCan {
     }
 }
 
-/// Replay of a candump log at `speed` times the recorded pace (0 = as fast as possible).
+/// Replay of a candump log at `speed` times the recorded pace (0 = as fast
+/// as possible), optionally on a common origin (driver_common::ReplayPace).
 pub struct Replay {
     rd: LogReader,
-    speed: f64,
-    start: Instant,
-    t0_us: Option<u64>,
+    pace: ReplayPace,
     pending: Option<RxFrame>,
     parse_errors: u64,
     /// Last parse error, for the log.
@@ -68,13 +73,15 @@ pub struct Replay {
 }
 
 impl Replay {
-    /// Open a log.
-    pub fn open(path: &std::path::Path, speed: f64) -> std::io::Result<Self> {
+    /// Open a log; `origin_ns`: the replay's common CLOCK_MONOTONIC origin.
+    pub fn open(
+        path: &std::path::Path,
+        speed: f64,
+        origin_ns: Option<u64>,
+    ) -> std::io::Result<Self> {
         Ok(Self {
             rd: LogReader::open(path)?,
-            speed,
-            start: Instant::now(),
-            t0_us: None,
+            pace: ReplayPace::new(speed, origin_ns),
             pending: None,
             parse_errors: 0,
             last_error: None,
@@ -84,29 +91,29 @@ impl Replay {
 
 impl FrameSource for Replay {
     fn poll(&mut self) -> SourceEvent {
-        let f = match self.pending.take() {
-            Some(f) => f,
-            None => loop {
-                match self.rd.next() {
-                    None => return SourceEvent::End,
-                    Some(Ok(f)) => break f,
-                    Some(Err((line, e))) => {
-                        self.parse_errors += 1;
-                        self.last_error = Some(format!("line {line}: {e}"));
+        loop {
+            let f = match self.pending.take() {
+                Some(f) => f,
+                None => loop {
+                    match self.rd.next() {
+                        None => return SourceEvent::End,
+                        Some(Ok(f)) => break f,
+                        Some(Err((line, e))) => {
+                            self.parse_errors += 1;
+                            self.last_error = Some(format!("line {line}: {e}"));
+                        }
                     }
+                },
+            };
+            match self.pace.due(f.t_us.saturating_mul(1000), monotonic_ns()) {
+                Due::Now => return SourceEvent::Frame(f),
+                Due::Skip => continue,
+                Due::In(wait) => {
+                    self.pending = Some(f);
+                    return SourceEvent::Idle(wait);
                 }
-            },
-        };
-        let t0 = *self.t0_us.get_or_insert(f.t_us);
-        if self.speed > 0.0 {
-            let due = Duration::from_secs_f64(f.t_us.saturating_sub(t0) as f64 * 1e-6 / self.speed);
-            let now = self.start.elapsed();
-            if due > now {
-                self.pending = Some(f);
-                return SourceEvent::Idle(due - now);
             }
         }
-        SourceEvent::Frame(f)
     }
     fn is_up(&self) -> bool {
         true
@@ -119,5 +126,8 @@ impl FrameSource for Replay {
     }
     fn parse_errors(&self) -> u64 {
         self.parse_errors
+    }
+    fn skipped(&self) -> u64 {
+        self.pace.skipped()
     }
 }

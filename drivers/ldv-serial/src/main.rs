@@ -48,6 +48,11 @@ struct RunArgs {
     /// Replay pace: multiple of the recorded pace (0 = as fast as possible).
     #[arg(long)]
     speed: Option<f64>,
+    /// Common replay origin, CLOCK_MONOTONIC ns: the recording's zero (its
+    /// first second) plays then, so drivers replaying one drive stay aligned
+    /// and a restarted driver resumes where the others are.
+    #[arg(long)]
+    replay_origin_ns: Option<u64>,
     /// Also record the raw bytes of a live port to this capture file.
     #[arg(long)]
     record: Option<PathBuf>,
@@ -232,7 +237,7 @@ fn run(a: &RunArgs) -> Result<()> {
                 std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
             let rd = CaptureReader::new(std::io::BufReader::new(f))
                 .with_context(|| path.display().to_string())?;
-            Box::new(CaptureReplay::new(rd, cfg.replay_speed))
+            Box::new(CaptureReplay::new(rd, cfg.replay_speed, a.replay_origin_ns))
         }
         None => {
             let Some(port) = cfg.port.clone() else {
@@ -298,9 +303,20 @@ fn run(a: &RunArgs) -> Result<()> {
     }
     sh.maybe_status(false, true)?;
     let s = sh.framer.stats;
+    tracing::info!(
+        ?s,
+        published = sh.ldv.next_seq,
+        skipped = src.skipped(),
+        "stopped"
+    );
     println!(
-        "published {} samples ({} bytes, {} CRC errors, {} resyncs, {} gaps)",
-        sh.ldv.next_seq, s.bytes, s.crc_errors, s.resyncs, s.counter_gaps
+        "published {} samples ({} bytes, {} CRC errors, {} resyncs, {} gaps, {} capture records before the replay origin skipped)",
+        sh.ldv.next_seq,
+        s.bytes,
+        s.crc_errors,
+        s.resyncs,
+        s.counter_gaps,
+        src.skipped()
     );
     Ok(())
 }

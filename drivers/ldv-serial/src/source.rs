@@ -1,8 +1,9 @@
 //! The one source trait of the LDV driver, with its live (serial port) and
 //! replay (capture file) implementations; the driver's single loop polls it.
 use crate::capture::CaptureReader;
+use driver_common::{monotonic_ns, Due, ReplayPace};
 use std::io::Read;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// What a poll yields.
 #[derive(Debug)]
@@ -30,6 +31,11 @@ pub trait ByteSource {
     fn is_up(&self) -> bool;
     /// Link failures so far.
     fn link_errors(&self) -> u64;
+    /// Records of a recording skipped because a common replay origin had
+    /// already passed them when the driver started.
+    fn skipped(&self) -> u64 {
+        0
+    }
 }
 
 /// A serial port, 8N1, no flow control, 100 ms read timeout; reopened after a failure.
@@ -109,12 +115,11 @@ impl ByteSource for SerialLive {
     }
 }
 
-/// Replay of a capture at `speed` times the recorded pace (0 = as fast as possible).
+/// Replay of a capture at `speed` times the recorded pace (0 = as fast as
+/// possible), optionally on a common origin (driver_common::ReplayPace).
 pub struct CaptureReplay<R: Read> {
     rd: CaptureReader<R>,
-    speed: f64,
-    start: Instant,
-    t0: Option<u64>,
+    pace: ReplayPace,
     pending: Option<(u64, usize)>,
     pending_buf: Vec<u8>,
     /// Bytes of `pending_buf` already handed out.
@@ -122,13 +127,11 @@ pub struct CaptureReplay<R: Read> {
 }
 
 impl<R: Read> CaptureReplay<R> {
-    /// From an opened capture.
-    pub fn new(rd: CaptureReader<R>, speed: f64) -> Self {
+    /// From an opened capture; `origin_ns`: the replay's common CLOCK_MONOTONIC origin.
+    pub fn new(rd: CaptureReader<R>, speed: f64, origin_ns: Option<u64>) -> Self {
         Self {
             rd,
-            speed,
-            start: Instant::now(),
-            t0: None,
+            pace: ReplayPace::new(speed, origin_ns),
             pending: None,
             pending_buf: Vec::with_capacity(1 << 16),
             off: 0,
@@ -143,28 +146,33 @@ impl<R: Read> CaptureReplay<R> {
 
 impl<R: Read> ByteSource for CaptureReplay<R> {
     fn poll(&mut self, buf: &mut [u8]) -> ByteEvent {
-        let (t, n) = match self.pending.take() {
-            Some(p) => p,
-            None => match self.rd.next_chunk() {
-                Ok(Some((t, bytes))) => {
-                    self.pending_buf.clear();
-                    self.pending_buf.extend_from_slice(bytes);
-                    self.off = 0;
-                    (t, bytes.len())
-                }
-                Ok(None) => return ByteEvent::End,
-                Err(e) => return ByteEvent::LinkError(e.to_string()),
-            },
-        };
-        let t0 = *self.t0.get_or_insert(t);
-        if self.speed > 0.0 {
-            let due = Duration::from_secs_f64(t.saturating_sub(t0) as f64 * 1e-9 / self.speed);
-            let now = self.start.elapsed();
-            if due > now {
-                self.pending = Some((t, n));
-                return ByteEvent::Idle(due - now);
+        let (t, n) = loop {
+            let (t, n) = match self.pending.take() {
+                Some(p) => p,
+                None => match self.rd.next_chunk() {
+                    Ok(Some((t, bytes))) => {
+                        self.pending_buf.clear();
+                        self.pending_buf.extend_from_slice(bytes);
+                        self.off = 0;
+                        (t, bytes.len())
+                    }
+                    Ok(None) => return ByteEvent::End,
+                    Err(e) => return ByteEvent::LinkError(e.to_string()),
+                },
+            };
+            // A chunk already partly handed out is finished without asking again.
+            if self.off > 0 {
+                break (t, n);
             }
-        }
+            match self.pace.due(t, monotonic_ns()) {
+                Due::Now => break (t, n),
+                Due::Skip => continue,
+                Due::In(wait) => {
+                    self.pending = Some((t, n));
+                    return ByteEvent::Idle(wait);
+                }
+            }
+        };
         // Hand out what fits; the rest of the chunk comes with the next poll.
         let k = (n - self.off).min(buf.len());
         buf[..k].copy_from_slice(&self.pending_buf[self.off..self.off + k]);
@@ -179,5 +187,8 @@ impl<R: Read> ByteSource for CaptureReplay<R> {
     }
     fn link_errors(&self) -> u64 {
         0
+    }
+    fn skipped(&self) -> u64 {
+        self.pace.skipped()
     }
 }

@@ -3,6 +3,7 @@
 //! of real processes under an iceoryx2 prefix of its own.
 #![allow(dead_code)]
 use ldvnav::pipeline::{Bins, System};
+use ldvnav::replay::DriveReplay;
 use nav_sim::profile::Profile;
 use nav_sim::{simulate, Recording, SimConfig};
 use std::path::{Path, PathBuf};
@@ -93,12 +94,18 @@ pub fn system(dir: &Path, tag: &str) -> System {
     .unwrap()
 }
 
-/// Start loggerd, fusiond, deadreckond (each READY), then both drivers at `speed`.
-pub fn start(sys: &mut System, d: &Drive, speed: f64) {
+/// Start loggerd, fusiond, deadreckond (each READY), then both drivers at
+/// `speed` on a common replay origin (returned, for restarting a driver).
+pub fn start(sys: &mut System, d: &Drive, speed: f64) -> DriveReplay {
+    start_with(sys, d, speed, 200)
+}
+
+/// [`start`] with the logger's fsync period.
+pub fn start_with(sys: &mut System, d: &Drive, speed: f64, fsync_ms: u64) -> DriveReplay {
     sys.spawn(
         "loggerd",
         "loggerd",
-        &["--dir", &s(&d.log_dir), "--fsync-ms", "200"],
+        &["--dir", &s(&d.log_dir), "--fsync-ms", &fsync_ms.to_string()],
         true,
     )
     .unwrap();
@@ -111,33 +118,34 @@ pub fn start(sys: &mut System, d: &Drive, speed: f64) {
         true,
     )
     .unwrap();
-    let sp = format!("{speed}");
-    sys.spawn(
-        "imu-can-driver",
-        "imu-can-driver",
-        &["run", "--replay", &s(&d.candump), "--speed", &sp],
-        false,
-    )
-    .unwrap();
-    sys.spawn(
-        "ldv-serial-driver",
-        "ldv-serial-driver",
-        &["run", "--replay", &s(&d.capture), "--speed", &sp],
-        false,
-    )
-    .unwrap();
+    let r = DriveReplay::new(
+        d.candump.clone(),
+        d.capture.clone(),
+        speed,
+        Duration::from_millis(500),
+    );
+    r.spawn(sys).unwrap();
+    r
 }
 
 /// Wait for the drivers to finish, then stop the services cleanly.
 pub fn finish(sys: &mut System, timeout: Duration) {
     for n in ["imu-can-driver", "ldv-serial-driver"] {
         let st = sys.wait(n, timeout).unwrap();
-        assert!(st.success(), "{n}: {st}");
+        assert!(
+            st.success(),
+            "{n}: {st}; its log ends:\n{}",
+            sys.stderr_tail(n, 20)
+        );
     }
     std::thread::sleep(Duration::from_millis(500));
     for n in ["deadreckond", "fusiond", "loggerd"] {
         let st = sys.stop(n, Duration::from_secs(20)).unwrap();
-        assert!(st.success(), "{n} exited with {st}");
+        assert!(
+            st.success(),
+            "{n} exited with {st}; its log ends:\n{}",
+            sys.stderr_tail(n, 20)
+        );
     }
 }
 

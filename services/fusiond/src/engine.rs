@@ -10,7 +10,7 @@ use crate::reorder::{MergeConfig, Merger, Released};
 use crate::FusionError;
 use ldvnav_types::{alarms, nav_flags, ImuSample, LdvSample};
 use nav_core::calib::LdvModelKind;
-use nav_core::ldv_filter::LdvOutcome;
+use nav_core::ldv_filter::{LdvCounters, LdvOutcome};
 use nav_core::navigator::{LdvSample as NavLdv, Navigator, NavigatorConfig, NavigatorState};
 use nav_core::stationary::{StationaryConfig, StationaryDetector};
 use nav_core::{ImuIncrement, Phase, Vec3};
@@ -69,6 +69,8 @@ pub struct Fusion {
     nis_n: u64,
     /// Counters.
     pub counters: EngineCounters,
+    /// The filter counters of navigations ended by a restart.
+    carried: LdvCounters,
     /// Generation of the last successful save, for the calibration message.
     pub saved_generation: u64,
     /// The last save failed.
@@ -118,6 +120,7 @@ impl Fusion {
             nis_sum: 0.0,
             nis_n: 0,
             counters: EngineCounters::default(),
+            carried: LdvCounters::default(),
             saved_generation: prior.map_or(0, |p| p.generation),
             save_failed: false,
             cfg: cfg.clone(),
@@ -185,8 +188,9 @@ impl Fusion {
 
     fn reset(&mut self) {
         if let Some(n) = &self.nav {
-            // Keep what was learnt as the next prior.
+            // Keep what was learnt as the next prior, and the counts.
             let st = n.state();
+            self.carried = add_counters(&self.carried, &st.counters);
             if st.phase == Phase::Navigating && st.cal.is_finite() {
                 self.nav_cfg.ldv.prior = st.cal;
                 self.nav_cfg.ldv.prior_cov = Some(st.cal_cov);
@@ -325,8 +329,10 @@ impl Fusion {
         if since >= 1_000_000 || (moved && since >= 100_000) {
             self.last_cal_us = Some(t_us);
             self.last_cal_values = vals;
+            let counters = add_counters(&self.carried, &st.counters);
             let m = msgs::calibration_msg(
                 st,
+                &counters,
                 self.model == LdvModelKind::CarrierCentre,
                 self.from_file,
                 self.saved_generation,
@@ -353,6 +359,15 @@ impl Fusion {
     /// The navigator's state (None while waiting for the vehicle to stand still).
     pub fn state(&self) -> Option<NavigatorState> {
         self.nav.as_ref().map(|n| n.state())
+    }
+
+    /// The filter's counters since start-up, over navigation restarts
+    /// (monotonic, as subscribers computing rates expect).
+    pub fn filter_counters(&self) -> LdvCounters {
+        match &self.nav {
+            Some(n) => add_counters(&self.carried, &n.state().counters),
+            None => self.carried,
+        }
     }
 
     /// Phase for the status message.
@@ -401,5 +416,16 @@ impl Fusion {
     /// True once the filter has started from a loaded calibration.
     pub fn from_file(&self) -> bool {
         self.from_file
+    }
+}
+
+fn add_counters(a: &LdvCounters, b: &LdvCounters) -> LdvCounters {
+    LdvCounters {
+        updates: a.updates + b.updates,
+        rejected: a.rejected + b.rejected,
+        slow: a.slow + b.slow,
+        zupts: a.zupts + b.zupts,
+        late: a.late + b.late,
+        invalid: a.invalid + b.invalid,
     }
 }

@@ -198,13 +198,16 @@ fn run(cli: &Cli) -> Result<()> {
             last_dropped = dropped;
             // Most readings of the period too late to use: the LDV's clock
             // or latency is off (docs/services.md, "Time base").
-            let ldv_late = m.ldv_late + st.map_or(0, |s| s.counters.late);
-            let (late_d, got_d) = (ldv_late - last_ldv_late.0, sl.received - last_ldv_late.1);
+            let counters = engine.filter_counters();
+            let ldv_late = m.ldv_late + counters.late;
+            let (late_d, got_d) = (
+                ldv_late.saturating_sub(last_ldv_late.0),
+                sl.received.saturating_sub(last_ldv_late.1),
+            );
             if got_d > 0 && 2 * late_d > got_d {
                 a |= alarms::CLOCK_MISMATCH;
             }
             last_ldv_late = (ldv_late, sl.received);
-            let counters = st.map(|s| s.counters).unwrap_or_default();
             let status = FusionStatus {
                 schema: SCHEMA_VERSION,
                 alarms: a,
@@ -237,7 +240,6 @@ fn run(cli: &Cli) -> Result<()> {
     }
     sd.stopping();
     let saved = save(&mut engine, &cfg.calibration.path);
-    let st = engine.state();
     let (si, sl) = (imu.seq(), ldv.seq());
     tracing::info!(
         saved,
@@ -251,8 +253,8 @@ fn run(cli: &Cli) -> Result<()> {
         si.lost,
         sl.received,
         sl.lost,
-        st.map_or(0, |s| s.counters.updates),
-        st.map_or(0, |s| s.counters.rejected),
+        engine.filter_counters().updates,
+        engine.filter_counters().rejected,
         if saved {
             format!("saved (generation {})", engine.saved_generation)
         } else {

@@ -7,7 +7,7 @@ use ldvnav_types::{
 };
 use nav_core::earth;
 use nav_core::idx;
-use nav_core::ldv_filter::{LdvOutcome, PMat};
+use nav_core::ldv_filter::{LdvCounters, LdvOutcome, PMat};
 use nav_core::navigator::NavigatorState;
 use nav_core::Phase;
 
@@ -125,6 +125,7 @@ pub fn all_converged(st: &NavigatorState) -> bool {
 /// The calibration message.
 pub fn calibration_msg(
     st: &NavigatorState,
+    counters: &LdvCounters,
     carrier_centre: bool,
     from_file: bool,
     saved_generation: u64,
@@ -153,9 +154,9 @@ pub fn calibration_msg(
         converged_mask: converged_mask(st),
         slip_rad_per_mps2: st.cal.slip,
         pitch_c_rad_per_mps2: st.cal.pitch_c,
-        updates: st.counters.updates,
-        rejected: st.counters.rejected,
-        zupts: st.counters.zupts,
+        updates: counters.updates,
+        rejected: counters.rejected,
+        zupts: counters.zupts,
         saved_generation,
         ..Default::default()
     }

@@ -129,10 +129,15 @@ fn outages_gaps_and_bad_samples() {
     // The IMU returns 1 s later: too long to bridge, navigation restarts
     // (waits for the next stop) and keeps the calibration learnt so far.
     let resets = feed.f.counters.resets;
+    let before = feed.f.filter_counters();
+    assert!(before.updates > 0);
     for k in k_nav + 800..k_nav + 900 {
         feed.imu(k, true, None);
     }
     assert_eq!(feed.f.counters.resets, resets + 1);
+    // The counters published in the status stay monotonic over the restart.
+    let after = feed.f.filter_counters();
+    assert!(after.updates >= before.updates && after.late >= before.late);
     assert!(
         feed.f.state().is_none(),
         "navigating after a 1 s IMU gap while driving"

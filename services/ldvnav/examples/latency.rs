@@ -11,6 +11,7 @@ use driver_common::{
     attach, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings, Wakeable,
 };
 use ldvnav::pipeline::{Bins, System};
+use ldvnav::replay::DriveReplay;
 use ldvnav_types::{service, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Duration;
@@ -96,18 +97,7 @@ fn main() -> anyhow::Result<()> {
     ];
     let att: [(&_, &dyn Wakeable); 4] =
         [(&g[0], &imu), (&g[1], &ldv), (&g[2], &nav), (&g[3], &vel)];
-    sys.spawn(
-        "imu",
-        "imu-can-driver",
-        &["run", "--replay", &s(&cd), "--speed", "1"],
-        false,
-    )?;
-    sys.spawn(
-        "ldv",
-        "ldv-serial-driver",
-        &["run", "--replay", &s(&cap), "--speed", "1"],
-        false,
-    )?;
+    DriveReplay::new(cd, cap, 1.0, Duration::from_millis(500)).spawn(&mut sys)?;
     println!(
         "replaying {:.0} s at 1x ({} IMU, {} LDV samples) ...",
         rec.imu.len() as f64 / 200.0,

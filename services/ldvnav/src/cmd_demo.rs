@@ -105,19 +105,10 @@ pub fn run(a: &Args) -> Result<()> {
     sys.spawn("loggerd", "loggerd", &["--dir", &p(&log_dir)], true)?;
     sys.spawn("fusiond", "fusiond", &["--config", &p(&conf)], true)?;
     sys.spawn("deadreckond", "deadreckond", &["--config", &p(&conf)], true)?;
-    let speed = format!("{}", a.speed);
-    sys.spawn(
-        "imu-can-driver",
-        "imu-can-driver",
-        &["run", "--replay", &p(&candump), "--speed", &speed],
-        false,
-    )?;
-    sys.spawn(
-        "ldv-serial-driver",
-        "ldv-serial-driver",
-        &["run", "--replay", &p(&capture), "--speed", &speed],
-        false,
-    )?;
+    // Both drivers on one replay origin, so the IMU log and the LDV capture
+    // play aligned with each other.
+    ldvnav::replay::DriveReplay::new(candump, capture, a.speed, Duration::from_millis(500))
+        .spawn(&mut sys)?;
     let limit = Duration::from_secs_f64(duration_s / a.speed * 3.0 + 60.0);
     for n in ["imu-can-driver", "ldv-serial-driver"] {
         let st = sys.wait(n, limit)?;

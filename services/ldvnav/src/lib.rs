@@ -3,4 +3,5 @@
 //! in `integration-tests/`).
 #![forbid(unsafe_code)]
 pub mod pipeline;
+pub mod replay;
 pub mod report;

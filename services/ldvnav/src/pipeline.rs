@@ -265,9 +265,21 @@ impl System {
         std::fs::read_to_string(self.work.join(format!("{name}.out"))).unwrap_or_default()
     }
 
+    /// The last `n` lines `name` printed on stderr (its log).
+    pub fn stderr_tail(&self, name: &str, n: usize) -> String {
+        let s = std::fs::read_to_string(self.work.join(format!("{name}.err"))).unwrap_or_default();
+        let lines: Vec<&str> = s.lines().collect();
+        lines[lines.len().saturating_sub(n)..].join("\n")
+    }
+
     /// sd_notify messages received so far.
     pub fn notes(&self) -> &Notes {
         &self.notes
+    }
+
+    /// The system's iceoryx2 prefix.
+    pub fn prefix(&self) -> &str {
+        &self.prefix
     }
 
     /// The work directory.

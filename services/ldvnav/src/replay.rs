@@ -1,0 +1,82 @@
+//! Both drivers replaying one recorded drive on a common origin
+//! (`--replay-origin-ns`, driver_common::ReplayPace): the IMU log and the LDV
+//! capture play aligned with each other, and a driver restarted in the middle
+//! (after a crash) resumes where the drive is instead of from its start.
+use crate::pipeline::System;
+use anyhow::Result;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Process names of the two drivers in a [`System`].
+pub const IMU_DRIVER: &str = "imu-can-driver";
+/// See [`IMU_DRIVER`].
+pub const LDV_DRIVER: &str = "ldv-serial-driver";
+
+/// One replay of a drive.
+#[derive(Debug, Clone)]
+pub struct DriveReplay {
+    /// candump log of the IMU.
+    pub candump: PathBuf,
+    /// Serial capture of the LDV.
+    pub capture: PathBuf,
+    /// Multiple of real time.
+    pub speed: f64,
+    /// CLOCK_MONOTONIC ns at which the drive's t = 0 plays.
+    pub origin_ns: u64,
+}
+
+impl DriveReplay {
+    /// A replay whose drive time 0 plays `lead` from now (time for both
+    /// drivers to start and connect).
+    pub fn new(candump: PathBuf, capture: PathBuf, speed: f64, lead: Duration) -> Self {
+        Self {
+            candump,
+            capture,
+            speed,
+            origin_ns: driver_common::monotonic_ns() + lead.as_nanos() as u64,
+        }
+    }
+
+    /// Drive time now, s (negative before the origin).
+    pub fn drive_time_s(&self) -> f64 {
+        self.drive_time_at(driver_common::monotonic_ns())
+    }
+
+    /// Drive time at CLOCK_MONOTONIC `t_ns`, s.
+    pub fn drive_time_at(&self, t_ns: u64) -> f64 {
+        (t_ns as f64 - self.origin_ns as f64) * 1e-9 * self.speed
+    }
+
+    /// How long until drive time `t_s`.
+    pub fn until(&self, t_s: f64) -> Duration {
+        Duration::from_secs_f64(((t_s - self.drive_time_s()) / self.speed).max(0.0))
+    }
+
+    fn args(&self, file: &std::path::Path) -> Vec<String> {
+        vec![
+            "run".into(),
+            "--replay".into(),
+            file.to_string_lossy().into_owned(),
+            "--speed".into(),
+            format!("{}", self.speed),
+            "--replay-origin-ns".into(),
+            format!("{}", self.origin_ns),
+        ]
+    }
+
+    /// Start (or restart) the IMU driver.
+    pub fn spawn_imu(&self, sys: &mut System) -> Result<()> {
+        sys.spawn(IMU_DRIVER, IMU_DRIVER, &self.args(&self.candump), false)
+    }
+
+    /// Start (or restart) the LDV driver.
+    pub fn spawn_ldv(&self, sys: &mut System) -> Result<()> {
+        sys.spawn(LDV_DRIVER, LDV_DRIVER, &self.args(&self.capture), false)
+    }
+
+    /// Start both drivers.
+    pub fn spawn(&self, sys: &mut System) -> Result<()> {
+        self.spawn_imu(sys)?;
+        self.spawn_ldv(sys)
+    }
+}
