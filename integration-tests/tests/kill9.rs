@@ -15,6 +15,7 @@ use driver_common::{census, IpcSettings};
 use ldvnav_log::Record;
 use ldvnav_types::{alarms, calibration_flags, dr_flags, nav_flags};
 use nav_sim::profile::ProfileBuilder;
+use nix::sys::signal::Signal;
 use std::time::Duration;
 
 /// Drive time (s) of each kill and the restart after it.
@@ -25,6 +26,8 @@ const LDV: (f64, f64) = (168.0, 188.0);
 const DEADRECKOND: (f64, f64) = (192.0, 194.0);
 const LOGGERD: (f64, f64) = (198.0, 200.0);
 const IMU: (f64, f64) = (236.0, 256.0);
+/// deadreckond stopped (SIGSTOP) and continued: a stalled subscriber.
+const STALL: (f64, f64) = (203.0, 223.0);
 const FSYNC_MS: u64 = 200;
 const SPEED: f64 = 10.0;
 
@@ -122,6 +125,10 @@ fn every_process_killed_and_restarted_mid_drive() {
     step(&mut sys, "ldv-serial-driver", LDV);
     step(&mut sys, "deadreckond", DEADRECKOND);
     step(&mut sys, "loggerd", LOGGERD);
+    std::thread::sleep(r.until(STALL.0));
+    sys.signal("deadreckond", Signal::SIGSTOP).unwrap();
+    std::thread::sleep(r.until(STALL.1));
+    sys.signal("deadreckond", Signal::SIGCONT).unwrap();
     step(&mut sys, "imu-can-driver", IMU);
     common::finish(&mut sys, Duration::from_secs(120));
 
@@ -243,6 +250,27 @@ fn every_process_killed_and_restarted_mid_drive() {
         r.drive_time_at(dr_last.t_ns) > IMU.1,
         "deadreckond stopped early"
     );
+
+    // The stalled deadreckond lost samples from its full buffer (counted),
+    // and blocked nobody: every IMU sample of the stall reached the logger.
+    let dr_out = sys.stdout("deadreckond");
+    println!("{dr_out}");
+    let imu_lost: u64 = dr_out
+        .split("IMU lost ")
+        .nth(1)
+        .and_then(|t| t.split(',').next())
+        .and_then(|n| n.parse().ok())
+        .expect("deadreckond's summary");
+    assert!(
+        imu_lost > 1000,
+        "the stalled subscriber lost only {imu_lost}"
+    );
+    let logged_in_stall = recs
+        .iter()
+        .filter(|r| matches!(r, Record::Imu(s) if (STALL.0 * 1e6..STALL.1 * 1e6).contains(&(s.device_t_us as f64))))
+        .count();
+    assert_eq!(logged_in_stall as f64, (STALL.1 - STALL.0) * 200.0);
+    assert_eq!(last.imu_lost, 0, "fusiond lost IMU samples");
 
     // The calibration at the end agrees with the truth.
     let c = cals.last().unwrap();
