@@ -97,8 +97,8 @@ pub fn write_line(
 }
 
 /// Iterator over the frames of a candump log; parse errors carry the line number.
-pub struct LogReader {
-    inner: socketcan::dump::Reader<std::io::BufReader<std::fs::File>>,
+pub struct LogReader<R = std::io::BufReader<std::fs::File>> {
+    inner: socketcan::dump::Reader<R>,
     line: usize,
 }
 
@@ -112,7 +112,17 @@ impl LogReader {
     }
 }
 
-impl Iterator for LogReader {
+impl<R: std::io::Read> LogReader<std::io::BufReader<R>> {
+    /// A log from any reader (a pipe, bytes in memory).
+    pub fn from_reader(r: R) -> Self {
+        Self {
+            inner: socketcan::dump::Reader::from_reader(r),
+            line: 0,
+        }
+    }
+}
+
+impl<R: std::io::BufRead> Iterator for LogReader<R> {
     type Item = Result<RxFrame, (usize, String)>;
     fn next(&mut self) -> Option<Self::Item> {
         let r = self.inner.next()?;

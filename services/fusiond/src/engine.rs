@@ -7,6 +7,7 @@ use crate::inputs::{imu_ok, ldv_ok};
 pub use crate::inputs::{ImuIn, LdvIn};
 use crate::msgs;
 use crate::reorder::{MergeConfig, Merger, Released};
+use crate::timeguard::{GuardCounters, Guarded, TimeGuard};
 use crate::FusionError;
 use ldvnav_types::{alarms, nav_flags, ImuSample, LdvSample};
 use nav_core::calib::LdvModelKind;
@@ -59,7 +60,11 @@ pub struct Fusion {
     out: VecDeque<Out>,
     epochs: u64,
     last_imu_rx_ns: Option<u64>,
+    /// Reception time of the last IMU epoch the navigation used.
+    last_imu_used_ns: Option<u64>,
     last_ldv_rx_ns: Option<u64>,
+    imu_guard: TimeGuard<ImuIn>,
+    ldv_guard: TimeGuard<LdvIn>,
     imu_lost: bool,
     ldv_lost: bool,
     from_file: bool,
@@ -111,7 +116,10 @@ impl Fusion {
             out: VecDeque::with_capacity(64),
             epochs: 0,
             last_imu_rx_ns: None,
+            last_imu_used_ns: None,
             last_ldv_rx_ns: None,
+            imu_guard: TimeGuard::new(guard_step_us(cfg), IMU_RESET_AFTER),
+            ldv_guard: TimeGuard::new(guard_step_us(cfg), LDV_RESET_AFTER),
             imu_lost: false,
             ldv_lost: false,
             from_file: prior.is_some(),
@@ -137,7 +145,22 @@ impl Fusion {
         self.counters.imu_ok += 1;
         let t0 = *self.t0_us.get_or_insert(s.device_t_us);
         let t_us = s.device_t_us as i64 - t0 as i64;
-        self.merger.push_imu(ImuIn { t_us, s: *s }, now_ns);
+        match self.imu_guard.push(ImuIn { t_us, s: *s }) {
+            Guarded::Pass(x) => self.merger.push_imu(x, now_ns),
+            Guarded::Confirmed(a, b) => {
+                self.merger.push_imu(a, now_ns);
+                self.merger.push_imu(b, now_ns);
+            }
+            Guarded::ClockReset(x) => {
+                tracing::warn!("IMU clock reset: navigation restarts on the new time base");
+                self.counters.resets += 1;
+                self.reset();
+                self.merger.clear();
+                self.ldv_guard.clear();
+                self.merger.push_imu(x, now_ns);
+            }
+            Guarded::Held => {}
+        }
         self.process(now_ns);
     }
 
@@ -155,7 +178,16 @@ impl Fusion {
         };
         self.counters.ldv_ok += 1;
         let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
-        self.merger.push_ldv(LdvIn { t_us, s: *s });
+        match self.ldv_guard.push(LdvIn { t_us, s: *s }) {
+            // An LDV clock reset with the IMU's going on is a clock mismatch:
+            // the merger drops the readings as late and the status says so.
+            Guarded::Pass(x) | Guarded::ClockReset(x) => self.merger.push_ldv(x),
+            Guarded::Confirmed(a, b) => {
+                self.merger.push_ldv(a);
+                self.merger.push_ldv(b);
+            }
+            Guarded::Held => {}
+        }
         self.process(now_ns);
     }
 
@@ -163,7 +195,10 @@ impl Fusion {
     pub fn tick(&mut self, now_ns: u64) {
         let since = |t: Option<u64>| t.map_or(u64::MAX, |t| now_ns.saturating_sub(t));
         let ms = |x: f64| (x * 1e6) as u64;
-        self.imu_lost = since(self.last_imu_rx_ns) > ms(self.cfg.timing.imu_timeout_ms);
+        // Lost: nothing received, or nothing usable (a stopped clock, garbage).
+        let timeout = ms(self.cfg.timing.imu_timeout_ms);
+        self.imu_lost =
+            since(self.last_imu_rx_ns) > timeout || since(self.last_imu_used_ns) > timeout;
         let ldv_lost = since(self.last_ldv_rx_ns) > ms(self.cfg.timing.ldv_timeout_ms);
         if ldv_lost != self.ldv_lost {
             if ldv_lost {
@@ -180,7 +215,10 @@ impl Fusion {
     fn process(&mut self, now_ns: u64) {
         while let Some(r) = self.merger.pop(now_ns) {
             match r {
-                Released::Imu(x) => self.step_imu(&x),
+                Released::Imu(x) => {
+                    self.last_imu_used_ns = Some(now_ns);
+                    self.step_imu(&x)
+                }
                 Released::Ldv(x) => self.step_ldv(&x),
             }
         }
@@ -370,6 +408,16 @@ impl Fusion {
         }
     }
 
+    /// Timestamp guard counters (IMU, LDV).
+    pub fn guard_counters(&self) -> (GuardCounters, GuardCounters) {
+        (self.imu_guard.counters, self.ldv_guard.counters)
+    }
+
+    /// The full error-state covariance, while a filter runs.
+    pub fn covariance(&self) -> Option<&nav_core::ldv_filter::PMat> {
+        self.nav.as_ref().and_then(|n| n.covariance())
+    }
+
     /// Phase for the status message.
     pub fn phase(&self) -> Option<Phase> {
         self.nav.as_ref().map(|n| n.phase())
@@ -417,6 +465,17 @@ impl Fusion {
     pub fn from_file(&self) -> bool {
         self.from_file
     }
+}
+
+/// Consecutive samples behind the released time that mean a clock reset:
+/// 0.1 s of either stream.
+const IMU_RESET_AFTER: u32 = 20;
+const LDV_RESET_AFTER: u32 = 10;
+
+/// A step longer than the longest bridged gap is held for confirmation
+/// (timeguard.rs); at least 20 ms so that one lost sample never is.
+fn guard_step_us(cfg: &FusionConfig) -> i64 {
+    (cfg.timing.max_bridge_ms.max(20.0) * 1e3) as i64
 }
 
 fn add_counters(a: &LdvCounters, b: &LdvCounters) -> LdvCounters {

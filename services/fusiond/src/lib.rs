@@ -12,6 +12,7 @@ pub mod inputs;
 pub mod msgs;
 pub mod persist;
 pub mod reorder;
+pub mod timeguard;
 
 use thiserror::Error;
 

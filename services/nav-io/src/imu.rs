@@ -76,8 +76,11 @@ fn build(
     Ok(out)
 }
 
-fn read_rows(path: &Path, names: &[&'static str; 7]) -> Result<Vec<(usize, [f64; 7])>, IoError> {
-    let mut rd = DataLines::open(path)?;
+fn read_rows(
+    rd: &mut DataLines,
+    names: &[&'static str; 7],
+) -> Result<Vec<(usize, [f64; 7])>, IoError> {
+    let path = &rd.path().to_path_buf();
     let mut rows = Vec::new();
     while let Some((no, text)) = rd.next_line()? {
         rows.push((no, parse_fields(path, no, text, names)?));
@@ -87,8 +90,20 @@ fn read_rows(path: &Path, names: &[&'static str; 7]) -> Result<Vec<(usize, [f64;
 
 /// Read the project IMU CSV (mean rates; increments = value x dt).
 pub fn read_imu_csv(path: &Path) -> Result<Vec<ImuIncrement>, IoError> {
-    let rows = read_rows(path, &["t", "gx", "gy", "gz", "ax", "ay", "az"])?;
-    build(rows, path, |r, dt| {
+    read_imu_lines(DataLines::open(path)?, ImuFormat::Csv)
+}
+
+/// Read an IMU file of `format` from lines of any reader.
+pub fn read_imu_lines(mut rd: DataLines, format: ImuFormat) -> Result<Vec<ImuIncrement>, IoError> {
+    match format {
+        ImuFormat::Csv => imu_csv_rows(&mut rd),
+        ImuFormat::KfGins => kfgins_rows(&mut rd),
+    }
+}
+
+fn imu_csv_rows(rd: &mut DataLines) -> Result<Vec<ImuIncrement>, IoError> {
+    let rows = read_rows(rd, &["t", "gx", "gy", "gz", "ax", "ay", "az"])?;
+    build(rows, rd.path(), |r, dt| {
         ImuIncrement::from_rates(
             r[0],
             dt,
@@ -100,13 +115,17 @@ pub fn read_imu_csv(path: &Path) -> Result<Vec<ImuIncrement>, IoError> {
 
 /// Read a KF-GINS increment file (FRD axes), converting to R-F-U.
 pub fn read_kfgins(path: &Path) -> Result<Vec<ImuIncrement>, IoError> {
+    read_imu_lines(DataLines::open(path)?, ImuFormat::KfGins)
+}
+
+fn kfgins_rows(rd: &mut DataLines) -> Result<Vec<ImuIncrement>, IoError> {
     let rows = read_rows(
-        path,
+        rd,
         &[
             "t", "dtheta_x", "dtheta_y", "dtheta_z", "dv_x", "dv_y", "dv_z",
         ],
     )?;
-    build(rows, path, |r, dt| ImuIncrement {
+    build(rows, rd.path(), |r, dt| ImuIncrement {
         t_s: r[0],
         dt_s: dt,
         d_theta_b: frd_to_rfu([r[1], r[2], r[3]]),

@@ -13,8 +13,9 @@ mod simple;
 pub mod store;
 
 pub use error::IoError;
-pub use imu::{read_imu, read_imu_csv, read_kfgins, write_imu_csv, ImuFormat};
-pub use lines::{create_text, open_text};
+pub use imu::{read_imu, read_imu_csv, read_imu_lines, read_kfgins, write_imu_csv, ImuFormat};
+pub use lines::{create_text, open_text, DataLines};
 pub use simple::{
-    read_ldv_csv, read_reference_csv, write_ldv_csv, write_reference_csv, LdvRow, RefRow,
+    read_ldv_csv, read_ldv_lines, read_reference_csv, read_reference_lines, write_ldv_csv,
+    write_reference_csv, LdvRow, RefRow,
 };

@@ -58,6 +58,22 @@ impl DataLines {
         })
     }
 
+    /// Lines from any reader; `label` names it in errors.
+    pub fn from_reader(label: &Path, rd: Box<dyn BufRead>) -> Self {
+        Self {
+            path: label.to_path_buf(),
+            rd,
+            buf: String::new(),
+            line_no: 0,
+            seen_data: false,
+        }
+    }
+
+    /// What errors name: the file's path or the reader's label.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// Next data line as (line number, trimmed text), or None at the end.
     pub fn next_line(&mut self) -> Result<Option<(usize, &str)>, IoError> {
         loop {

@@ -37,7 +37,12 @@ fn check_time(path: &Path, line: usize, t: f64, prev: Option<f64>) -> Result<(),
 
 /// Read an LDV CSV.
 pub fn read_ldv_csv(path: &Path) -> Result<Vec<LdvRow>, IoError> {
-    let mut rd = DataLines::open(path)?;
+    read_ldv_lines(DataLines::open(path)?)
+}
+
+/// Read an LDV CSV from lines of any reader.
+pub fn read_ldv_lines(mut rd: DataLines) -> Result<Vec<LdvRow>, IoError> {
+    let path = &rd.path().to_path_buf();
     let mut out: Vec<LdvRow> = Vec::new();
     while let Some((no, text)) = rd.next_line()? {
         let [t, v] = parse_fields(path, no, text, &["t", "v"])?;
@@ -52,7 +57,12 @@ pub fn read_ldv_csv(path: &Path) -> Result<Vec<LdvRow>, IoError> {
 
 /// Read a reference CSV.
 pub fn read_reference_csv(path: &Path) -> Result<Vec<RefRow>, IoError> {
-    let mut rd = DataLines::open(path)?;
+    read_reference_lines(DataLines::open(path)?)
+}
+
+/// Read a reference CSV from lines of any reader.
+pub fn read_reference_lines(mut rd: DataLines) -> Result<Vec<RefRow>, IoError> {
+    let path = &rd.path().to_path_buf();
     let mut out: Vec<RefRow> = Vec::new();
     while let Some((no, text)) = rd.next_line()? {
         let [t, la, lo, h] = parse_fields(path, no, text, &["t", "lat_deg", "lon_deg", "h_m"])?;
