@@ -277,6 +277,22 @@ impl System {
         &self.notes
     }
 
+    /// Process id of the running `name`.
+    pub fn pid(&self, name: &str) -> Option<u32> {
+        self.procs
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| p.child.id())
+    }
+
+    /// Resident set size of the running `name`, kB (from /proc).
+    pub fn rss_kb(&self, name: &str) -> Option<u64> {
+        let st = std::fs::read_to_string(format!("/proc/{}/status", self.pid(name)?)).ok()?;
+        st.lines()
+            .find_map(|l| l.strip_prefix("VmRSS:"))
+            .and_then(|v| v.split_whitespace().next()?.parse().ok())
+    }
+
     /// The system's iceoryx2 prefix.
     pub fn prefix(&self) -> &str {
         &self.prefix
