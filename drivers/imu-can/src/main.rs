@@ -1,6 +1,7 @@
 //! `imu-can-driver`: reads the IMU from SocketCAN (or replays a candump log),
 //! decodes the ldv-nav IMU protocol and publishes `ImuSample`s over iceoryx2.
 //! A thin shell around the pure [`imu_can::Reassembler`].
+#![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};

@@ -1,6 +1,7 @@
 //! `ldv-serial-driver`: reads the 1D-LDV from a serial port (or replays a
 //! capture), frames the ldv-nav LDV protocol and publishes `LdvSample`s
 //! over iceoryx2. A thin shell around the pure [`ldv_serial::Framer`].
+#![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};

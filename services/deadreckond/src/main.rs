@@ -1,5 +1,6 @@
 //! `deadreckond`: subscribes to the IMU and to fusiond's velocity, calibration
 //! and navigation state; publishes the dead-reckoned position on `ldvnav/dr`.
+#![forbid(unsafe_code)]
 use anyhow::{Context, Result};
 use clap::Parser;
 use deadreckond::DrService;

@@ -2,6 +2,7 @@
 //! WaitSet, runs [`fusiond::engine::Fusion`] and publishes velocity,
 //! navigation state, calibration and status. Loads the saved calibration as
 //! the prior and saves it on a period and at shutdown (docs/services.md).
+#![forbid(unsafe_code)]
 use anyhow::{Context, Result};
 use clap::Parser;
 use driver_common::{

@@ -1,5 +1,6 @@
 //! `ldvnav`: command-line tools of ldv-nav. A thin shell: argument parsing,
 //! files and printing here; all navigation mathematics in nav-core.
+#![forbid(unsafe_code)]
 mod cmd_align;
 mod cmd_calibrate;
 mod cmd_deadreckon;

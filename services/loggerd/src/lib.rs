@@ -11,6 +11,7 @@ pub mod export;
 use ldvnav_log::{Header, LogError, LogWriter, Record};
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -64,14 +65,28 @@ pub struct RotatingLog {
 fn open(
     cfg: &RotateConfig,
     start_unix_s: u64,
-    index: u32,
+    index: &mut u32,
     mono_ns: u64,
     unix_ns: u64,
 ) -> Result<(LogWriter<Counting>, PathBuf), LogError> {
-    let path = cfg
-        .dir
-        .join(format!("ldvnav-{start_unix_s}-{index:04}.ldvlog"));
-    let f = File::create(&path)?;
+    // Never truncate an existing file (a logger restarted within the same
+    // second): take the next index. rw for the logger, r for its group
+    // (the exporter), nobody else.
+    let (f, path) = loop {
+        let path = cfg
+            .dir
+            .join(format!("ldvnav-{start_unix_s}-{:04}.ldvlog", *index));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .mode(0o640)
+            .open(&path)
+        {
+            Ok(f) => break (f, path),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => *index += 1,
+            Err(e) => return Err(e.into()),
+        }
+    };
     let w = LogWriter::new(
         Counting {
             w: BufWriter::with_capacity(1 << 16, f),
@@ -101,7 +116,8 @@ impl RotatingLog {
         std::fs::create_dir_all(&cfg.dir)?;
         let un = unix_ns();
         let start_unix_s = un / 1_000_000_000;
-        let (cur, path) = open(&cfg, start_unix_s, 0, mono_ns, un)?;
+        let mut index = 0;
+        let (cur, path) = open(&cfg, start_unix_s, &mut index, mono_ns, un)?;
         Ok(Self {
             cfg,
             cur,
@@ -109,7 +125,7 @@ impl RotatingLog {
             path,
             opened: Instant::now(),
             last_sync: Instant::now(),
-            index: 0,
+            index,
             start_unix_s,
             records: 0,
         })
@@ -138,7 +154,13 @@ impl RotatingLog {
         if self.cur.get_mut().n >= self.cfg.max_bytes || self.opened.elapsed() >= self.cfg.max_age {
             self.sync()?;
             self.index += 1;
-            let (w, p) = open(&self.cfg, self.start_unix_s, self.index, mono_ns, unix_ns())?;
+            let (w, p) = open(
+                &self.cfg,
+                self.start_unix_s,
+                &mut self.index,
+                mono_ns,
+                unix_ns(),
+            )?;
             self.cur = w;
             self.path = p.clone();
             self.files.push(p);

@@ -1,5 +1,6 @@
 //! `loggerd`: subscribes to every ldv-nav service and writes them to rotating
 //! log files (`loggerd::RotatingLog`), counting what it lost by sequence number.
+#![forbid(unsafe_code)]
 use anyhow::Result;
 use clap::Parser;
 use driver_common::{

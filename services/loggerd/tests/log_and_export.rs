@@ -134,3 +134,29 @@ fn rotation_crash_cut_and_exports() {
     assert_eq!(per_topic.get("/ldvnav/imu"), Some(&1000));
     assert_eq!(per_topic.get("/ldvnav/nav"), Some(&1000));
 }
+
+#[test]
+fn a_restart_within_the_same_second_never_truncates_a_log() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = RotateConfig {
+        dir: dir.path().join("log"),
+        fsync_period: Duration::from_millis(0),
+        max_bytes: 1 << 20,
+        max_age: Duration::from_secs(3600),
+        config_text: "test".into(),
+    };
+    let mut a = RotatingLog::new(cfg.clone(), 1).unwrap();
+    for k in 0..10 {
+        a.append(&imu(k)).unwrap();
+    }
+    a.sync().unwrap();
+    // A second logger (the first crashed) starting at once.
+    let b = RotatingLog::new(cfg, 2).unwrap();
+    assert_ne!(a.files[0], b.files[0]);
+    let first = read_log(std::fs::File::open(&a.files[0]).unwrap()).unwrap();
+    assert_eq!(first.records.len(), 10);
+    // Not readable by others, writable by the logger only.
+    let mode = std::fs::metadata(&b.files[0]).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777 & !0o640, 0, "mode {mode:o}");
+}

@@ -6,6 +6,7 @@
 //! that names the file (the caller sets it aside and starts from defaults).
 use crate::error::IoError;
 use std::io::Write;
+use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 
 /// Format name written in every file.
@@ -125,6 +126,9 @@ pub fn load(path: &Path) -> Result<StoredCalibration, IoError> {
     from_text(path, &text)
 }
 
+/// Mode of a saved calibration: rw for the service, r for its group.
+pub const FILE_MODE: u32 = 0o640;
+
 /// Save atomically: temp file, fsync, rename, fsync the directory.
 pub fn save(path: &Path, c: &StoredCalibration) -> Result<(), IoError> {
     let dir = path
@@ -138,7 +142,18 @@ pub fn save(path: &Path, c: &StoredCalibration) -> Result<(), IoError> {
             .unwrap_or("calibration")
     ));
     {
-        let mut f = std::fs::File::create(&tmp).map_err(|e| IoError::io(&tmp, e))?;
+        // Owner read/write, group read, nobody else (docs/reliability.md):
+        // the file is the vehicle's calibration, not for anyone to replace.
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .mode(FILE_MODE)
+            .open(&tmp)
+            .map_err(|e| IoError::io(&tmp, e))?;
+        // A temporary left by an earlier process keeps its old mode: set it.
+        f.set_permissions(std::fs::Permissions::from_mode(FILE_MODE))
+            .map_err(|e| IoError::io(&tmp, e))?;
         f.write_all(to_text(c).as_bytes())
             .map_err(|e| IoError::io(&tmp, e))?;
         f.sync_all().map_err(|e| IoError::io(&tmp, e))?;

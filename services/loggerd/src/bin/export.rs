@@ -1,4 +1,5 @@
 //! `ldvnav-log-export`: logs to CSV per service and/or MCAP (Foxglove).
+#![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use ldvnav_log::read_log;
