@@ -242,14 +242,17 @@ fn run(cli: &Cli) -> Result<()> {
     sd.stopping();
     let saved = save(&mut engine, &cfg.calibration.path);
     let (si, sl) = (imu.seq(), ldv.seq());
+    let (gi, gl) = engine.guard_counters();
     tracing::info!(
         saved,
         generation = engine.saved_generation,
+        ?gi,
+        ?gl,
         "stopped after {:.1} s",
         start.elapsed().as_secs_f64()
     );
     println!(
-        "fusiond: {} IMU ({} lost), {} LDV ({} lost), {} updates, {} gated, calibration {}",
+        "fusiond: {} IMU ({} lost), {} LDV ({} lost), {} updates, {} gated, calibration {}; timestamp glitches IMU {} LDV {}, clock resets IMU {} LDV {}",
         si.received,
         si.lost,
         sl.received,
@@ -260,7 +263,11 @@ fn run(cli: &Cli) -> Result<()> {
             format!("saved (generation {})", engine.saved_generation)
         } else {
             "not saved".into()
-        }
+        },
+        gi.glitches,
+        gl.glitches,
+        gi.clock_resets,
+        gl.clock_resets
     );
     Ok(())
 }
