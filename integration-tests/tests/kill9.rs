@@ -72,6 +72,7 @@ fn every_process_killed_and_restarted_mid_drive() {
         node_name: "kill9-test".into(),
         prefix: sys.prefix().to_string(),
         root: None,
+        backpressure: false,
     };
     let mut kill_ns = Vec::new();
     let mut step = |sys: &mut ldvnav::pipeline::System, name: &str, (kill, back): (f64, f64)| {

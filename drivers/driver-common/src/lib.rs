@@ -4,9 +4,11 @@
 //! CLOCK_MONOTONIC reception clock.
 #![forbid(unsafe_code)]
 use iceoryx2::node::{NodeState, NodeView};
+use iceoryx2::port::backpressure_strategy::BackpressureStrategy;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::update_connections::UpdateConnections;
+use iceoryx2::port::{BackpressureAction, BackpressureInfo};
 use iceoryx2::prelude::*;
 use thiserror::Error;
 
@@ -52,18 +54,35 @@ pub struct IpcSettings {
     /// iceoryx2 root directory (its node and service files); None: iceoryx2's
     /// default `/tmp/iceoryx2`, which breaks under systemd's `PrivateTmp`.
     pub root: Option<String>,
+    /// Back-pressure instead of safe overflow (docs/messages.md, "QoS"): a
+    /// publisher waits for a subscriber with a full buffer instead of
+    /// overwriting its oldest sample. For replays "as fast as the
+    /// subscribers take it"; every process of the system must agree.
+    pub backpressure: bool,
 }
 
 impl IpcSettings {
-    /// From the environment: `LDVNAV_IPC_PREFIX` overrides the prefix.
-    pub fn from_env(node_name: &str) -> Self {
-        Self {
+    /// From the environment: `LDVNAV_IPC_PREFIX` (default `iox2_`),
+    /// `LDVNAV_IPC_ROOT`, `LDVNAV_IPC_BACKPRESSURE` (`0` or `1`, default 0).
+    pub fn from_env(node_name: &str) -> Result<Self, IpcError> {
+        let backpressure = match std::env::var("LDVNAV_IPC_BACKPRESSURE").as_deref() {
+            Err(_) | Ok("") | Ok("0") => false,
+            Ok("1") => true,
+            Ok(v) => {
+                return Err(IpcError::Config {
+                    field: "LDVNAV_IPC_BACKPRESSURE",
+                    reason: format!("'{v}': must be 0 or 1"),
+                })
+            }
+        };
+        Ok(Self {
             node_name: node_name.into(),
             prefix: std::env::var("LDVNAV_IPC_PREFIX").unwrap_or_else(|_| "iox2_".into()),
             root: std::env::var("LDVNAV_IPC_ROOT")
                 .ok()
                 .filter(|r| !r.is_empty()),
-        }
+            backpressure,
+        })
     }
 }
 
@@ -91,7 +110,12 @@ fn ipc_config(s: &IpcSettings) -> Result<Config, IpcError> {
 
 /// Create the node; stale resources of crashed nodes with the same prefix are cleaned first.
 pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
-    let config = ipc_config(s)?;
+    let mut config = ipc_config(s)?;
+    if s.backpressure {
+        let d = &mut config.defaults.publish_subscribe;
+        d.enable_safe_overflow = false;
+        d.backpressure_strategy = BackpressureStrategy::RetryUntilDelivered;
+    }
     let name = NodeName::new(&s.node_name).map_err(|e| IpcError::Config {
         field: "ipc.node_name",
         reason: format!("{e:?}"),
@@ -159,7 +183,12 @@ pub fn open_pubsub<T: std::fmt::Debug + ZeroCopySend + 'static>(
         .history_size(0)
         .max_subscribers(16)
         .max_publishers(2)
-        .enable_safe_overflow(true)
+        .enable_safe_overflow(
+            node.config()
+                .defaults
+                .publish_subscribe
+                .enable_safe_overflow,
+        )
         .open_or_create()
         .map_err(|e| IpcError::Service(service.into(), format!("{e:?}")))
 }
@@ -172,6 +201,9 @@ pub struct EventPublisher<T: std::fmt::Debug + ZeroCopySend + 'static> {
     /// Next sequence number.
     pub next_seq: u64,
 }
+
+/// Longest a publisher waits for one subscriber under back-pressure.
+pub const BACKPRESSURE_MAX_WAIT: std::time::Duration = std::time::Duration::from_secs(2);
 
 /// Buffer of every subscriber, samples: 2 s of 200 Hz data.
 pub const SUBSCRIBER_BUFFER: usize = 400;
@@ -188,6 +220,16 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> EventPublisher<T> {
         let ps = open_pubsub::<T>(node, service)?;
         let publisher = ps
             .publisher_builder()
+            // Back-pressure (if the system runs with it) waits at most this
+            // long for one subscriber; then that subscriber misses the sample
+            // (it counts the gap), so a hung process cannot stop the others.
+            .set_backpressure_handler(|info: &BackpressureInfo| {
+                if info.elapsed_time > BACKPRESSURE_MAX_WAIT {
+                    BackpressureAction::DiscardData
+                } else {
+                    BackpressureAction::Retry
+                }
+            })
             .create()
             .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))?;
         let ev = node

@@ -12,6 +12,7 @@ fn root_path_setting_moves_iceoryx2_files() {
         node_name: n.into(),
         prefix: "ldvt_root_".into(),
         root: Some(dir.path().to_string_lossy().into_owned()),
+        backpressure: false,
     };
     let a = node(&s("rp-pub")).unwrap();
     let b = node(&s("rp-sub")).unwrap();

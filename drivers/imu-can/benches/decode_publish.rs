@@ -30,6 +30,7 @@ fn bench(c: &mut Criterion) {
         node_name: "bench".into(),
         prefix: "ldvb_imu_".into(),
         root: None,
+        backpressure: false,
     };
     let nd = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&nd, service::IMU).unwrap();

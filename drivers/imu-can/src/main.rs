@@ -276,7 +276,7 @@ fn run(a: &RunArgs) -> Result<()> {
     if let Some(s) = a.speed {
         cfg.replay_speed = s;
     }
-    let node = node(&IpcSettings::from_env("imu-can-driver"))?;
+    let node = node(&IpcSettings::from_env("imu-can-driver")?)?;
     let mut sh = Shell {
         reasm: Reassembler::new(CanIds {
             classic_base: cfg.classic_base_id,

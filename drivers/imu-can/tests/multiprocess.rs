@@ -51,6 +51,7 @@ fn driver_process_publishes_every_sample_in_order() {
         node_name: "test-subscriber".into(),
         prefix: prefix.clone(),
         root: None,
+        backpressure: false,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

@@ -20,6 +20,7 @@ fn decode_publish_receive_allocate_nothing_per_sample() {
         node_name: "alloc-test".into(),
         prefix: "ldvt_imu_alloc_".into(),
         root: None,
+        backpressure: false,
     };
     let n = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&n, service::IMU).unwrap();

@@ -60,6 +60,7 @@ fn driver_process_reads_canplayer_on_vcan() {
         node_name: "vm-sub".into(),
         prefix: prefix.into(),
         root: None,
+        backpressure: false,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

@@ -222,7 +222,7 @@ fn run(a: &RunArgs) -> Result<()> {
     if let Some(s) = a.speed {
         cfg.replay_speed = s;
     }
-    let node = node(&IpcSettings::from_env("ldv-serial-driver"))?;
+    let node = node(&IpcSettings::from_env("ldv-serial-driver")?)?;
     let mut sh = Shell {
         framer: Framer::new(),
         ldv: EventPublisher::new(&node, service::LDV, service::LDV_EVENT)?,

@@ -82,6 +82,7 @@ fn live_serial_port_through_a_pty() {
         node_name: "test-sub".into(),
         prefix: prefix.clone(),
         root: None,
+        backpressure: false,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();
@@ -139,6 +140,7 @@ fn replay_of_a_capture() {
         node_name: "test-sub".into(),
         prefix: prefix.clone(),
         root: None,
+        backpressure: false,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();

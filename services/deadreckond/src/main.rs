@@ -33,7 +33,7 @@ fn run(cli: &Cli) -> Result<()> {
     let cfg = fusiond::config::FusionConfig::from_toml(&text)
         .with_context(|| format!("{}: invalid configuration", cli.config.display()))?;
     let mut svc = DrService::new(cfg.navigator()?.ldv.meas);
-    let node = node(&IpcSettings::from_env("deadreckond"))?;
+    let node = node(&IpcSettings::from_env("deadreckond")?)?;
     let imu = EventSubscriber::<ImuSample>::new(&node, service::IMU, service::IMU_EVENT)?;
     let vel =
         EventSubscriber::<VelocityMsg>::new(&node, service::VELOCITY, service::VELOCITY_EVENT)?;

@@ -126,7 +126,7 @@ fn run(cli: &Cli) -> Result<()> {
     let file_bad = matches!(loaded, Loaded::SetAside { .. });
     let mut engine = Fusion::new(&cfg, prior.map(|c| &**c))?;
 
-    let node = node(&IpcSettings::from_env("fusiond"))?;
+    let node = node(&IpcSettings::from_env("fusiond")?)?;
     let imu = EventSubscriber::<ImuSample>::new(&node, service::IMU, service::IMU_EVENT)?;
     let ldv = EventSubscriber::<LdvSample>::new(&node, service::LDV, service::LDV_EVENT)?;
     let mut pubs = Publishers {

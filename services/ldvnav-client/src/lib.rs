@@ -64,7 +64,7 @@ impl Client {
     /// Connect as `app_name`.
     pub fn new(app_name: &str) -> Result<Self, ClientError> {
         Ok(Self {
-            node: node(&IpcSettings::from_env(app_name))?,
+            node: node(&IpcSettings::from_env(app_name)?)?,
         })
     }
 

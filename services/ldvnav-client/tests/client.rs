@@ -22,6 +22,7 @@ fn subscribe_latest_and_losses() {
         node_name: "client-test".into(),
         prefix: "ldvt_client_".into(),
         root: None,
+        backpressure: false,
     };
     let client = Client::with_settings(&s).unwrap();
     let mut sub = client.subscribe::<LdvSample>().unwrap();
@@ -29,6 +30,7 @@ fn subscribe_latest_and_losses() {
         node_name: "client-test-pub".into(),
         prefix: "ldvt_client_".into(),
         root: None,
+        backpressure: false,
     })
     .unwrap();
     let mut publ = EventPublisher::<LdvSample>::new(&pn, service::LDV, service::LDV_EVENT).unwrap();

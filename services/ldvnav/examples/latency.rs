@@ -83,6 +83,7 @@ fn main() -> anyhow::Result<()> {
         node_name: "latency-bench".into(),
         prefix: prefix.clone(),
         root: None,
+        backpressure: false,
     })?;
     let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
     let ldv = EventSubscriber::<LdvSample>::new(&me, service::LDV, service::LDV_EVENT)?;

@@ -98,7 +98,7 @@ fn sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static>(
 }
 
 fn run(cli: &Cli) -> Result<()> {
-    let node = node(&IpcSettings::from_env("loggerd"))?;
+    let node = node(&IpcSettings::from_env("loggerd")?)?;
     use service as s;
     let taps: Vec<Box<dyn Tap>> = vec![
         sub::<ImuSample>(&node, s::IMU, s::IMU_EVENT, 0, Record::Imu)?,
