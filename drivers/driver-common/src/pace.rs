@@ -17,6 +17,11 @@
 //! only if they were started in the same second of the same clock.
 use std::time::Duration;
 
+/// Records due within this long are handed out at once: the five classic
+/// CAN frames of one IMU sample (20 µs apart) cost one wake-up, not five.
+/// Replay timing is then exact to 0.5 ms.
+pub const COALESCE_NS: u64 = 500_000;
+
 /// What to do with the next record.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Due {
@@ -76,7 +81,7 @@ impl ReplayPace {
             return Due::Skip;
         }
         self.started = true;
-        if due_ns > now_ns {
+        if due_ns > now_ns + COALESCE_NS {
             Due::In(Duration::from_nanos(due_ns - now_ns))
         } else {
             Due::Now

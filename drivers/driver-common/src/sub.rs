@@ -84,22 +84,18 @@ sequenced!(
     ldvnav_types::DrMsg
 );
 
-/// A subscriber of `service` and a listener on `event`.
+/// A subscriber of `service` and (unless polling) a listener on `event`.
 pub struct EventSubscriber<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> {
     name: String,
     sub: Subscriber<ipc::Service, T, ()>,
-    listener: Listener<ipc::Service>,
+    listener: Option<Listener<ipc::Service>>,
     seq: Cell<SeqTracker>,
 }
 
 impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscriber<T> {
     /// Open `service` (with the system QoS) and its `event` service.
     pub fn new(node: &Node<ipc::Service>, service: &str, event: &str) -> Result<Self, IpcError> {
-        let sub = open_pubsub::<T>(node, service)?
-            .subscriber_builder()
-            .buffer_size(SUBSCRIBER_BUFFER)
-            .create()
-            .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))?;
+        let mut s = Self::polling(node, service)?;
         let ev_name = ServiceName::new(event).map_err(|e| IpcError::Config {
             field: "service name",
             reason: format!("{event}: {e:?}"),
@@ -112,22 +108,37 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscr
             .listener_builder()
             .create()
             .map_err(|e| IpcError::Port(event.into(), format!("{e:?}")))?;
+        s.listener = Some(listener);
+        Ok(s)
+    }
+
+    /// Open `service` without a listener, for a process that polls on a
+    /// timer (the logger): publishers then have one wake-up less to send per
+    /// sample, and the poller is not woken per sample.
+    pub fn polling(node: &Node<ipc::Service>, service: &str) -> Result<Self, IpcError> {
+        let sub = open_pubsub::<T>(node, service)?
+            .subscriber_builder()
+            .buffer_size(SUBSCRIBER_BUFFER)
+            .create()
+            .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))?;
         Ok(Self {
             name: service.into(),
             sub,
-            listener,
+            listener: None,
             seq: Cell::new(SeqTracker::default()),
         })
     }
 
-    /// The listener, to attach to a WaitSet.
-    pub fn listener(&self) -> &Listener<ipc::Service> {
-        &self.listener
+    /// The listener, to attach to a WaitSet (None when polling).
+    pub fn listener(&self) -> Option<&Listener<ipc::Service>> {
+        self.listener.as_ref()
     }
 
     /// Consume pending wake-ups (call after the WaitSet reports this listener).
     pub fn drain_events(&self) {
-        let _ = self.listener.try_wait(|_| {});
+        if let Some(l) = &self.listener {
+            let _ = l.try_wait(|_| {});
+        }
     }
 
     /// The next sample that is not a duplicate, copied out of shared memory.

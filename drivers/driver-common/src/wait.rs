@@ -11,8 +11,8 @@ use std::time::Duration;
 
 /// Something whose pending wake-ups can be consumed.
 pub trait Wakeable {
-    /// The listener to attach.
-    fn listener(&self) -> &Listener<ipc::Service>;
+    /// The listener to attach (None: nothing to wait on).
+    fn listener(&self) -> Option<&Listener<ipc::Service>>;
     /// Consume its pending wake-ups.
     fn drain_events(&self);
 }
@@ -20,7 +20,7 @@ pub trait Wakeable {
 impl<T: std::fmt::Debug + ZeroCopySend + Copy + crate::Sequenced + 'static> Wakeable
     for crate::EventSubscriber<T>
 {
-    fn listener(&self) -> &Listener<ipc::Service> {
+    fn listener(&self) -> Option<&Listener<ipc::Service>> {
         crate::EventSubscriber::listener(self)
     }
     fn drain_events(&self) {
@@ -40,7 +40,11 @@ pub fn attach<'ws, 'a>(
     ws: &'ws WaitSet<ipc::Service>,
     w: &'a dyn Wakeable,
 ) -> Result<WaitSetGuard<'ws, 'a, ipc::Service>, IpcError> {
-    ws.attach_notification(w.listener())
+    let l = w.listener().ok_or_else(|| IpcError::Config {
+        field: "WaitSet attach",
+        reason: "a polling subscriber has no listener".into(),
+    })?;
+    ws.attach_notification(l)
         .map_err(|e| IpcError::Port("WaitSet attach".into(), format!("{e:?}")))
 }
 
