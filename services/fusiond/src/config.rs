@@ -124,7 +124,7 @@ impl Default for Timing {
     fn default() -> Self {
         Self {
             reorder_window_ms: 50.0,
-            ldv_min_interval_ms: 5.0,
+            ldv_min_interval_ms: 8.0,
             imu_interval_ms: 5.0,
             imu_timeout_ms: 200.0,
             ldv_timeout_ms: 500.0,

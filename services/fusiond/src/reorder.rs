@@ -4,9 +4,10 @@
 //! at `t_l` after the first IMU epoch `t_k >= t_l` (it interpolates the SINS
 //! to `t_l` between `t_k-1` and `t_k`). Samples arrive over two links with
 //! different latency, so the merger holds them briefly:
-//! - IMU epoch `t_k` is released once no LDV reading with time `<= t_k` can
-//!   still come: the newest LDV time seen plus the smallest LDV interval is
-//!   past `t_k`; or the LDV stream is down; or the epoch has waited the
+//! - IMU epoch `t_k` is released once no LDV reading with time `<= t_k-1`
+//!   can still come (those must be processed before `t_k`; the ones in
+//!   `(t_k-1, t_k]` come after it): the newest LDV time seen plus the
+//!   smallest LDV interval is past `t_k-1`; or the LDV stream is down; or the epoch has waited the
 //!   reorder window since it *arrived* (reception time, so the bound holds
 //!   in a live system and in an accelerated replay alike).
 //! - LDV reading `t_l` is released right after the IMU epoch covering it.
@@ -184,9 +185,13 @@ impl<I: Timed, L: Timed> Merger<I, L> {
         let head = *self.imu.front()?;
         let t = head.t_us();
         let full = self.imu.len() > self.cfg.imu_capacity;
+        // Epoch t may go once every LDV reading that belongs *before* it has
+        // arrived: those up to the previous epoch (readings in (prev, t] are
+        // processed after t, so they may still come).
+        let need = self.released_imu.1.unwrap_or(t);
         let ldv_past = self
             .newest_ldv_us
-            .is_some_and(|n| n + self.cfg.ldv_min_interval_us > t);
+            .is_some_and(|n| n + self.cfg.ldv_min_interval_us > need);
         let waited = now_ns.saturating_sub(head.arrival_ns) >= self.cfg.window_ns;
         if self.ldv_down || ldv_past || waited || full {
             if full && !(self.ldv_down || ldv_past || waited) {

@@ -1,14 +1,17 @@
 //! Bench binary: latency through the running system at real-time rates.
-//! Both drivers replay a recording at 1x into fusiond; this process
-//! subscribes (event-driven, WaitSet) to the drivers' raw IMU/LDV samples
-//! (one iceoryx2 hop: driver -> here) and to fusiond's `nav` and `velocity`
+//! Both drivers replay a recording at 1x on a common origin into fusiond;
+//! this process subscribes (event-driven, WaitSet) to the drivers' raw
+//! IMU/LDV samples (one iceoryx2 hop: driver -> here), to a relay process
+//! that republishes every IMU sample at once (two bare hops: the floor for
+//! any path through a second process) and to fusiond's `nav` and `velocity`
 //! (driver -> fusiond -> here). Latency = receipt time here - the sample's
-//! `t_ns` (the driver's publication time, CLOCK_MONOTONIC; in replay that is
-//! the moment it published). Prints median, p99, max per path.
+//! `t_ns` (the driver's publication time, CLOCK_MONOTONIC). Prints median,
+//! p99, max per path.
 //! `cargo run --release -p ldvnav --example latency [-- SECONDS]` (default 510:
 //! a 60 s stand then 450 s straight, 102 000 IMU samples).
 use driver_common::{
-    attach, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings, Wakeable,
+    attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
+    Wakeable,
 };
 use ldvnav::pipeline::{Bins, System};
 use ldvnav::replay::DriveReplay;
@@ -16,10 +19,11 @@ use ldvnav_types::{service, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Duration;
 
-fn stats(name: &str, v: &mut [u64]) {
+/// Print n, median, p99, max; returns (median, p99) in µs.
+fn stats(name: &str, v: &mut [u64]) -> Option<(f64, f64)> {
     if v.is_empty() {
         println!("{name:<38} no samples");
-        return;
+        return None;
     }
     v.sort_unstable();
     let q = |p: f64| v[((v.len() - 1) as f64 * p) as usize] as f64 / 1000.0;
@@ -30,9 +34,44 @@ fn stats(name: &str, v: &mut [u64]) {
         q(0.99),
         *v.last().unwrap() as f64 / 1000.0
     );
+    Some((q(0.5), q(0.99)))
+}
+
+const RELAY: &str = "ldvnav/bench-relay";
+const RELAY_EVENT: &str = "ldvnav/bench-relay/event";
+
+/// The relay process: every IMU sample republished unchanged (its `t_ns`
+/// kept) the moment it arrives, event-driven like fusiond.
+fn relay(prefix: &str) -> anyhow::Result<()> {
+    let me = node(&IpcSettings {
+        node_name: "latency-relay".into(),
+        prefix: prefix.into(),
+        root: None,
+        backpressure: false,
+    })?;
+    let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
+    let mut out = EventPublisher::<ImuSample>::new(&me, RELAY, RELAY_EVENT)?;
+    let ws = waitset()?;
+    let g = attach(&ws, &imu)?;
+    let att: [(&_, &dyn Wakeable); 1] = [(&g, &imu)];
+    let mut n = 0u64;
+    while wait_once(&ws, &att, Duration::from_millis(100)) {
+        while let Some(m) = imu.receive()? {
+            out.publish(|seq| ImuSample { seq, ..m })?;
+        }
+        n += 1;
+        if n.is_multiple_of(100) {
+            out.update_connections();
+        }
+    }
+    Ok(())
 }
 
 fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("--relay") {
+        return relay(args.get(2).map_or("", String::as_str));
+    }
     let secs: f64 = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())
@@ -89,15 +128,26 @@ fn main() -> anyhow::Result<()> {
     let ldv = EventSubscriber::<LdvSample>::new(&me, service::LDV, service::LDV_EVENT)?;
     let nav = EventSubscriber::<NavStateMsg>::new(&me, service::NAV, service::NAV_EVENT)?;
     let vel = EventSubscriber::<VelocityMsg>::new(&me, service::VELOCITY, service::VELOCITY_EVENT)?;
+    let rel = EventSubscriber::<ImuSample>::new(&me, RELAY, RELAY_EVENT)?;
+    let mut relay_proc = std::process::Command::new(std::env::current_exe()?)
+        .args(["--relay", &prefix])
+        .spawn()?;
+    std::thread::sleep(Duration::from_millis(500));
     let ws = waitset()?;
     let g = [
         attach(&ws, &imu)?,
         attach(&ws, &ldv)?,
         attach(&ws, &nav)?,
         attach(&ws, &vel)?,
+        attach(&ws, &rel)?,
     ];
-    let att: [(&_, &dyn Wakeable); 4] =
-        [(&g[0], &imu), (&g[1], &ldv), (&g[2], &nav), (&g[3], &vel)];
+    let att: [(&_, &dyn Wakeable); 5] = [
+        (&g[0], &imu),
+        (&g[1], &ldv),
+        (&g[2], &nav),
+        (&g[3], &vel),
+        (&g[4], &rel),
+    ];
     DriveReplay::new(cd, cap, 1.0, Duration::from_millis(500)).spawn(&mut sys)?;
     println!(
         "replaying {:.0} s at 1x ({} IMU, {} LDV samples) ...",
@@ -105,8 +155,8 @@ fn main() -> anyhow::Result<()> {
         rec.imu.len(),
         rec.ldv.len()
     );
-    let (mut l_imu, mut l_ldv, mut l_nav, mut l_vel) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut l_imu, mut l_ldv, mut l_nav, mut l_vel, mut l_rel) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let end =
         std::time::Instant::now() + Duration::from_secs_f64(rec.imu.len() as f64 / 200.0 + 5.0);
     while std::time::Instant::now() < end {
@@ -125,20 +175,38 @@ fn main() -> anyhow::Result<()> {
         while let Some(m) = vel.receive()? {
             l_vel.push(monotonic_ns().saturating_sub(m.source_t_ns));
         }
+        while let Some(m) = rel.receive()? {
+            l_rel.push(monotonic_ns().saturating_sub(m.t_ns));
+        }
     }
     sys.stop("fusiond", Duration::from_secs(10))?;
+    let _ = nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(relay_proc.id() as i32),
+        nix::sys::signal::Signal::SIGTERM,
+    );
+    let _ = relay_proc.wait();
     println!("one hop (driver -> this process):");
     stats("  IMU sample", &mut l_imu);
     stats("  LDV sample", &mut l_ldv);
+    println!("two bare hops (driver -> relay process -> this process), the floor:");
+    let floor = stats("  IMU sample via the relay", &mut l_rel);
     println!("through fusiond (driver -> fusiond -> this process):");
-    stats("  IMU sample -> nav (incl. the LDV hold)", &mut l_nav);
+    let via = stats("  IMU sample -> nav", &mut l_nav);
     stats("  LDV sample -> velocity", &mut l_vel);
+    if let (Some(f), Some(v)) = (floor, via) {
+        println!(
+            "fusiond adds {:.1} us at the median over the two-hop floor; p99 {:.2}x the floor's",
+            v.0 - f.0,
+            v.1 / f.1
+        );
+    }
     println!(
-        "lost: imu {}, ldv {}, nav {}, velocity {}",
+        "lost: imu {}, ldv {}, nav {}, velocity {}, relay {}",
         imu.seq().lost,
         ldv.seq().lost,
         nav.seq().lost,
-        vel.seq().lost
+        vel.seq().lost,
+        rel.seq().lost
     );
     Ok(())
 }

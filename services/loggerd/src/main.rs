@@ -1,12 +1,16 @@
 //! `loggerd`: subscribes to every ldv-nav service and writes them to rotating
 //! log files (`loggerd::RotatingLog`), counting what it lost by sequence number.
-//! It polls on a timer (`--poll-ms`) instead of listening to events.
+//! It sleeps on its subscriptions' events and, once woken, collects for
+//! `--batch-ms` before it waits again: idle it costs nothing, busy it wakes
+//! once per batch instead of once per message.
 #![forbid(unsafe_code)]
 use anyhow::Result;
 use clap::Parser;
 use driver_common::{
-    init_logging, monotonic_ns, node, EventSubscriber, IpcSettings, Sequenced, SystemdNotifier,
+    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings,
+    Sequenced, SystemdNotifier, Wakeable,
 };
+use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
 use ldvnav_log::Record;
 use ldvnav_types::*;
@@ -24,12 +28,11 @@ struct Cli {
     /// fsync period, ms (the most a crash can lose).
     #[arg(long, default_value_t = 1000)]
     fsync_ms: u64,
-    /// Poll every subscription this often (ms, 1..=20). The logger listens
-    /// to no events: one wake-up per period instead of one per message, and
-    /// publishers do not notify it. Subscriber buffers hold 400 samples, so
-    /// at 50x replay (10 kHz IMU) the period must stay well under 40 ms.
-    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=20))]
-    poll_ms: u64,
+    /// After each wake-up, collect for this long before waiting again (ms,
+    /// 0..=20; 0: wake per message). Subscriber buffers hold 400 samples, so
+    /// at 50x replay (10 kHz IMU) a batch must stay well under 40 ms.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(0..=20))]
+    batch_ms: u64,
     /// Start a new file after this many MiB.
     #[arg(long, default_value_t = 256)]
     rotate_mib: u64,
@@ -39,7 +42,7 @@ struct Cli {
 }
 
 /// One subscribed service.
-trait Tap {
+trait Tap: Wakeable {
     /// Write what is waiting; returns records written.
     fn drain(&self, log: &mut RotatingLog) -> Result<u64>;
     fn lost(&self) -> u64;
@@ -51,6 +54,15 @@ struct Sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> {
     index: u8,
     wrap: fn(T) -> Record,
     reported: Cell<u64>,
+}
+
+impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Wakeable for Sub<T> {
+    fn listener(&self) -> Option<&Listener<ipc::Service>> {
+        self.sub.listener()
+    }
+    fn drain_events(&self) {
+        self.sub.drain_events()
+    }
 }
 
 impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub<T> {
@@ -81,11 +93,12 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub
 fn sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static>(
     node: &Node<ipc::Service>,
     service: &str,
+    event: &str,
     index: u8,
     wrap: fn(T) -> Record,
 ) -> Result<Box<dyn Tap>> {
     Ok(Box::new(Sub {
-        sub: EventSubscriber::<T>::polling(node, service)?,
+        sub: EventSubscriber::<T>::new(node, service, event)?,
         index,
         wrap,
         reported: Cell::new(0),
@@ -96,14 +109,26 @@ fn run(cli: &Cli) -> Result<()> {
     let node = node(&IpcSettings::from_env("loggerd")?)?;
     use service as s;
     let taps: Vec<Box<dyn Tap>> = vec![
-        sub::<ImuSample>(&node, s::IMU, 0, Record::Imu)?,
-        sub::<LdvSample>(&node, s::LDV, 1, Record::Ldv)?,
-        sub::<DriverStatus>(&node, s::DRIVER_STATUS, 2, Record::DriverStatus)?,
-        sub::<VelocityMsg>(&node, s::VELOCITY, 3, Record::Velocity)?,
-        sub::<NavStateMsg>(&node, s::NAV, 4, Record::Nav)?,
-        sub::<CalibrationMsg>(&node, s::CALIBRATION, 5, Record::Calibration)?,
-        sub::<FusionStatus>(&node, s::STATUS, 6, Record::FusionStatus)?,
-        sub::<DrMsg>(&node, s::DR, 7, Record::Dr)?,
+        sub::<ImuSample>(&node, s::IMU, s::IMU_EVENT, 0, Record::Imu)?,
+        sub::<LdvSample>(&node, s::LDV, s::LDV_EVENT, 1, Record::Ldv)?,
+        sub::<DriverStatus>(
+            &node,
+            s::DRIVER_STATUS,
+            s::DRIVER_STATUS_EVENT,
+            2,
+            Record::DriverStatus,
+        )?,
+        sub::<VelocityMsg>(&node, s::VELOCITY, s::VELOCITY_EVENT, 3, Record::Velocity)?,
+        sub::<NavStateMsg>(&node, s::NAV, s::NAV_EVENT, 4, Record::Nav)?,
+        sub::<CalibrationMsg>(
+            &node,
+            s::CALIBRATION,
+            s::CALIBRATION_EVENT,
+            5,
+            Record::Calibration,
+        )?,
+        sub::<FusionStatus>(&node, s::STATUS, s::STATUS_EVENT, 6, Record::FusionStatus)?,
+        sub::<DrMsg>(&node, s::DR, s::DR_EVENT, 7, Record::Dr)?,
     ];
     let mut log = RotatingLog::new(
         RotateConfig {
@@ -116,16 +141,33 @@ fn run(cli: &Cli) -> Result<()> {
         monotonic_ns(),
     )?;
     tracing::info!("logging to {}", log.path().display());
+    let ws = waitset()?;
+    let mut guards = Vec::new();
+    for t in &taps {
+        guards.push(attach(&ws, t.as_ref())?);
+    }
+    let attached: Vec<(&_, &dyn Wakeable)> = guards
+        .iter()
+        .zip(&taps)
+        .map(|(g, t)| (g, t.as_ref() as &dyn Wakeable))
+        .collect();
     let mut sd = SystemdNotifier::new();
     sd.ready();
-    let period = Duration::from_millis(cli.poll_ms);
-    // The node's wait ends early on SIGTERM / SIGINT: then the final drain.
-    while node.wait(period).is_ok() {
+    let tick = Duration::from_millis(cli.fsync_ms.clamp(10, 200));
+    let batch = Duration::from_millis(cli.batch_ms);
+    loop {
+        if !wait_once(&ws, &attached, tick) {
+            break;
+        }
         for t in &taps {
             t.drain(&mut log)?;
         }
         log.maintain(monotonic_ns())?;
         sd.ping();
+        // Let a batch collect; SIGTERM / SIGINT ends the wait early.
+        if !batch.is_zero() && node.wait(batch).is_err() {
+            break;
+        }
     }
     sd.stopping();
     // What arrived before the signal is still written.
