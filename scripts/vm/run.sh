@@ -31,7 +31,8 @@ cat > "$ird/init" <<INIT
 /bin/busybox --install -s /bin
 export PATH=/bin
 mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev 2>/dev/null
-mkdir -p /dev/shm; mount -t tmpfs shm /dev/shm; mount -t tmpfs tmp /tmp
+mkdir -p /dev/shm; mount -t tmpfs shm /dev/shm
+# /tmp stays the initramfs's own (writable): a tmpfs over it would hide binaries copied under /tmp.
 for m in can-dev can can-raw vcan; do insmod /lib/modules/\$m.ko || echo "insmod \$m failed"; done
 ip link add dev vcan0 type vcan && ip link set vcan0 up
 cd /t
