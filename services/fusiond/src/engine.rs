@@ -7,15 +7,18 @@ use crate::inputs::{imu_ok, ldv_ok};
 pub use crate::inputs::{ImuIn, LdvIn};
 use crate::msgs;
 use crate::reorder::{MergeConfig, Merger, Released};
-use crate::timeguard::{GuardCounters, Guarded, TimeGuard};
+use crate::timeguard::{Guarded, TimeGuard};
 use crate::FusionError;
-use ldvnav_types::{alarms, nav_flags, ImuSample, LdvSample};
+use ldvnav_types::{nav_flags, ImuSample, LdvSample};
 use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::{LdvCounters, LdvOutcome};
 use nav_core::navigator::{LdvSample as NavLdv, Navigator, NavigatorConfig, NavigatorState};
 use nav_core::stationary::{StationaryConfig, StationaryDetector};
 use nav_core::{ImuIncrement, Phase, Vec3};
 use std::collections::VecDeque;
+
+mod query;
+use query::add_counters;
 
 /// A message to publish (sequence number and publication time still to fill).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -393,78 +396,6 @@ impl Fusion {
     pub fn pop_output(&mut self) -> Option<Out> {
         self.out.pop_front()
     }
-
-    /// The navigator's state (None while waiting for the vehicle to stand still).
-    pub fn state(&self) -> Option<NavigatorState> {
-        self.nav.as_ref().map(|n| n.state())
-    }
-
-    /// The filter's counters since start-up, over navigation restarts
-    /// (monotonic, as subscribers computing rates expect).
-    pub fn filter_counters(&self) -> LdvCounters {
-        match &self.nav {
-            Some(n) => add_counters(&self.carried, &n.state().counters),
-            None => self.carried,
-        }
-    }
-
-    /// Timestamp guard counters (IMU, LDV).
-    pub fn guard_counters(&self) -> (GuardCounters, GuardCounters) {
-        (self.imu_guard.counters, self.ldv_guard.counters)
-    }
-
-    /// The full error-state covariance, while a filter runs.
-    pub fn covariance(&self) -> Option<&nav_core::ldv_filter::PMat> {
-        self.nav.as_ref().and_then(|n| n.covariance())
-    }
-
-    /// Phase for the status message.
-    pub fn phase(&self) -> Option<Phase> {
-        self.nav.as_ref().map(|n| n.phase())
-    }
-
-    /// The filter's model.
-    pub fn model(&self) -> LdvModelKind {
-        self.model
-    }
-
-    /// Merger counters.
-    pub fn merge_counters(&self) -> crate::reorder::MergeCounters {
-        self.merger.counters
-    }
-
-    /// Alarms active now (the input-dropped and clock bits are the shell's,
-    /// from counter changes over its report period).
-    pub fn alarms(&self) -> u32 {
-        let mut a = 0;
-        if self.imu_lost {
-            a |= alarms::IMU_LOST;
-        }
-        if self.ldv_lost {
-            a |= alarms::LDV_LOST;
-        }
-        if self.save_failed {
-            a |= alarms::CALIBRATION_SAVE_FAILED;
-        }
-        a
-    }
-
-    /// Mean NIS of the updates since the last call (NaN if none).
-    pub fn take_mean_nis(&mut self) -> f64 {
-        let m = if self.nis_n == 0 {
-            f64::NAN
-        } else {
-            self.nis_sum / self.nis_n as f64
-        };
-        self.nis_sum = 0.0;
-        self.nis_n = 0;
-        m
-    }
-
-    /// True once the filter has started from a loaded calibration.
-    pub fn from_file(&self) -> bool {
-        self.from_file
-    }
 }
 
 /// Consecutive samples behind the released time that mean a clock reset:
@@ -476,15 +407,4 @@ const LDV_RESET_AFTER: u32 = 10;
 /// (timeguard.rs); at least 20 ms so that one lost sample never is.
 fn guard_step_us(cfg: &FusionConfig) -> i64 {
     (cfg.timing.max_bridge_ms.max(20.0) * 1e3) as i64
-}
-
-fn add_counters(a: &LdvCounters, b: &LdvCounters) -> LdvCounters {
-    LdvCounters {
-        updates: a.updates + b.updates,
-        rejected: a.rejected + b.rejected,
-        slow: a.slow + b.slow,
-        zupts: a.zupts + b.zupts,
-        late: a.late + b.late,
-        invalid: a.invalid + b.invalid,
-    }
 }
