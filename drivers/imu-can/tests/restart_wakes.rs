@@ -1,0 +1,95 @@
+//! A driver restarted after `kill -9` must wake the subscribers that were
+//! listening before it: its new notifier has to reach their existing
+//! listeners (else they only see its samples on their own timeouts).
+use driver_common::{attach, node, wait_once, waitset, EventSubscriber, IpcSettings, Wakeable};
+use ldvnav_types::{service, ImuSample};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn log(dir: &std::path::Path) -> std::path::PathBuf {
+    let csv = dir.join("imu.csv");
+    let mut text = String::from("t,gx,gy,gz,ax,ay,az\n");
+    for k in 1..=4000 {
+        text += &format!("{},1e-4,0,0,0,0,9.8\n", k as f64 * 0.005);
+    }
+    std::fs::write(&csv, text).unwrap();
+    let log = dir.join("imu.log");
+    let st = Command::new(env!("CARGO_BIN_EXE_imu-can-driver"))
+        .args([
+            "encode",
+            "--imu",
+            csv.to_str().unwrap(),
+            "--out",
+            log.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    log
+}
+
+/// Wake-ups with data within 1.5 s, and how many waits ran into the 1 s timeout.
+fn watch(
+    sub: &EventSubscriber<ImuSample>,
+    ws: &iceoryx2::prelude::WaitSet<iceoryx2::prelude::ipc::Service>,
+    att: &[(
+        &iceoryx2::waitset::WaitSetGuard<'_, '_, iceoryx2::prelude::ipc::Service>,
+        &dyn Wakeable,
+    )],
+) -> (u64, u64) {
+    let (mut got, mut timeouts) = (0, 0);
+    let end = Instant::now() + Duration::from_millis(1500);
+    while Instant::now() < end {
+        let t0 = Instant::now();
+        assert!(wait_once(ws, att, Duration::from_secs(1)));
+        if t0.elapsed() >= Duration::from_millis(900) {
+            timeouts += 1;
+        }
+        while sub.receive().unwrap().is_some() {
+            got += 1;
+        }
+    }
+    (got, timeouts)
+}
+
+#[test]
+fn a_restarted_driver_wakes_the_existing_listeners() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = log(dir.path());
+    let prefix = "ldvt_imu_rw_";
+    let me = node(&IpcSettings {
+        node_name: "listener".into(),
+        prefix: prefix.into(),
+        root: None,
+        backpressure: false,
+    })
+    .unwrap();
+    let sub = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT).unwrap();
+    let ws = waitset().unwrap();
+    let g = attach(&ws, &sub).unwrap();
+    let att: [(&_, &dyn Wakeable); 1] = [(&g, &sub)];
+    let spawn = || {
+        Command::new(env!("CARGO_BIN_EXE_imu-can-driver"))
+            .args(["run", "--replay", log.to_str().unwrap(), "--speed", "1"])
+            .env("LDVNAV_IPC_PREFIX", prefix)
+            .spawn()
+            .unwrap()
+    };
+    let mut d = spawn();
+    std::thread::sleep(Duration::from_millis(300));
+    let first = watch(&sub, &ws, &att);
+    d.kill().unwrap();
+    d.wait().unwrap();
+    let mut d = spawn();
+    std::thread::sleep(Duration::from_millis(300));
+    let second = watch(&sub, &ws, &att);
+    d.kill().unwrap();
+    d.wait().unwrap();
+    println!("first driver: {first:?} (samples, timeouts); restarted: {second:?}");
+    assert!(first.0 > 200 && first.1 == 0);
+    assert!(second.0 > 200, "no samples from the restarted driver");
+    assert_eq!(
+        second.1, 0,
+        "the restarted driver's samples came only on timeouts"
+    );
+}
