@@ -49,7 +49,8 @@ pub fn attach<'ws, 'a>(
 }
 
 /// Wait up to `timeout`; drain the wake-ups of every attached source that
-/// fired. False when the process must stop (signal, or a WaitSet failure, logged).
+/// fired. False when the process must stop (SIGTERM/SIGINT, or a WaitSet
+/// failure, logged); any other signal only ends this wait.
 pub fn wait_once(
     ws: &WaitSet<ipc::Service>,
     attached: &[(&WaitSetGuard<'_, '_, ipc::Service>, &dyn Wakeable)],
@@ -67,7 +68,12 @@ pub fn wait_once(
         timeout,
     );
     match r {
-        Ok(WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) => false,
+        Ok(WaitSetRunResult::TerminationRequest) => false,
+        // EINTR from the wait: any signal, e.g. SIGCONT after SIGSTOP (epoll
+        // returns EINTR then even without a handler, signal(7)). Not a reason
+        // to stop: SIGTERM and SIGINT are termination requests, which the
+        // next call reports.
+        Ok(WaitSetRunResult::Interrupt) => true,
         Ok(_) => true,
         Err(e) => {
             tracing::error!("WaitSet: {e:?}");
