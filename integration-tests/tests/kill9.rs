@@ -57,6 +57,7 @@ fn every_process_killed_and_restarted_mid_drive() {
         .accelerate(8.0, -10.0)
         .stand(5.0)
         .build();
+    let drive_end_s = profile.duration_s();
     let dir = tempfile::tempdir().unwrap();
     let mut sys = common::system(dir.path(), "k");
     let d = common::prepare(&mut sys, dir.path(), &profile, 4, 30.0);
@@ -218,7 +219,13 @@ fn every_process_killed_and_restarted_mid_drive() {
             "no {what} alarm while the driver was down"
         );
     }
-    let last = status.last().unwrap();
+    // The last status while the drivers still played (after the replay ends
+    // both streams are rightly reported lost until the services stop).
+    let last = status
+        .iter()
+        .rev()
+        .find(|s| r.drive_time_at(s.t_ns) < drive_end_s - 2.0)
+        .unwrap();
     println!("fusiond's last status: {last:?}");
     assert!(
         last.publisher_restarts >= 2,
