@@ -82,35 +82,10 @@ fn main() -> anyhow::Result<()> {
         &drives::straight_drive(60.0, (secs - 80.0).max(10.0), 30.0),
         &cfg,
     );
-    let (imu_csv, ldv_csv) = (dir.path().join("imu.csv"), dir.path().join("ldv.csv"));
-    nav_io::write_imu_csv(&imu_csv, &rec.imu)?;
-    let rows: Vec<nav_io::LdvRow> = rec
-        .ldv
-        .iter()
-        .map(|l| nav_io::LdvRow {
-            t_s: l.t_s,
-            speed_mps: l.speed_mps,
-        })
-        .collect();
-    nav_io::write_ldv_csv(&ldv_csv, &rows)?;
     let prefix = format!("ldvlat{}_", std::process::id());
     let mut sys = System::new(Bins::locate()?, &dir.path().join("p"), &prefix)?;
     let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
-    let (cd, cap) = (dir.path().join("imu.candump"), dir.path().join("ldv.cap"));
-    sys.spawn(
-        "e1",
-        "imu-can-driver",
-        &["encode", "--imu", &s(&imu_csv), "--out", &s(&cd)],
-        false,
-    )?;
-    sys.spawn(
-        "e2",
-        "ldv-serial-driver",
-        &["encode", "--ldv", &s(&ldv_csv), "--out", &s(&cap)],
-        false,
-    )?;
-    sys.wait("e1", Duration::from_secs(120))?;
-    sys.wait("e2", Duration::from_secs(120))?;
+    let (cd, cap) = ldvnav::replay::encode_recording(&mut sys, dir.path(), &rec)?;
     let conf = dir.path().join("f.toml");
     std::fs::write(
         &conf,

@@ -80,3 +80,45 @@ impl DriveReplay {
         self.spawn_ldv(sys)
     }
 }
+
+/// Write a simulated recording as the project's CSV files in `dir` and turn
+/// them into the wire formats with the drivers' own encoders (as processes
+/// of `sys`): returns the candump log and the serial capture.
+pub fn encode_recording(
+    sys: &mut System,
+    dir: &std::path::Path,
+    rec: &nav_sim::Recording,
+) -> Result<(PathBuf, PathBuf)> {
+    let (imu_csv, ldv_csv) = (dir.join("imu.csv"), dir.join("ldv.csv"));
+    nav_io::write_imu_csv(&imu_csv, &rec.imu)?;
+    let rows: Vec<nav_io::LdvRow> = rec
+        .ldv
+        .iter()
+        .map(|l| nav_io::LdvRow {
+            t_s: l.t_s,
+            speed_mps: l.speed_mps,
+        })
+        .collect();
+    nav_io::write_ldv_csv(&ldv_csv, &rows)?;
+    let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
+    let (cd, cap) = (dir.join("imu.candump"), dir.join("ldv.ldvcap"));
+    sys.spawn(
+        "enc-imu",
+        IMU_DRIVER,
+        &["encode", "--imu", &s(&imu_csv), "--out", &s(&cd)],
+        false,
+    )?;
+    sys.spawn(
+        "enc-ldv",
+        LDV_DRIVER,
+        &["encode", "--ldv", &s(&ldv_csv), "--out", &s(&cap)],
+        false,
+    )?;
+    for n in ["enc-imu", "enc-ldv"] {
+        anyhow::ensure!(
+            sys.wait(n, Duration::from_secs(120))?.success(),
+            "{n} failed (see its .err file)"
+        );
+    }
+    Ok((cd, cap))
+}
