@@ -2,11 +2,11 @@
 //! states `[phi, dv, dp, eps, nabla]` (see [`crate::idx`]), continuous F,
 //! noise input, and discretisation. Derivation: `docs/error-model.md` (F.1)-(F.9).
 use crate::earth;
-use crate::gemm::gemm_acc;
+use crate::gemm::gemm_acc_sparse_b;
 use crate::idx::{self, at};
 use crate::rotation::skew;
 use crate::types::{Geodetic, Mat3, Vec3};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SMatrix;
 
 /// 15x15 matrix.
 pub type Mat15 = SMatrix<f64, { idx::N_SINS }, { idx::N_SINS }>;
@@ -116,11 +116,20 @@ pub fn earth_partials(pos: &Geodetic, v_n: &Vec3) -> EarthPartials {
 /// eps' = nabla' = 0
 /// ```
 pub fn f_matrix(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Mat15 {
+    let mut f = Mat15::zeros();
+    f.fixed_rows_mut::<{ idx::N_DYN }>(0)
+        .copy_from(&f_top(c_nb, v_n, pos, f_n));
+    f
+}
+
+/// The top `N_DYN` rows of [`f_matrix`] (PHI, VEL, POS), the only non-zero
+/// ones: the bias rows of eq. (F.1) are zero.
+pub fn f_top(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Gdyn {
     let w_ie = earth::w_ie_n(pos.lat_rad);
     let w_en = earth::w_en_n(pos, v_n);
     let d = earth_partials(pos, v_n);
     let vx = skew(v_n);
-    let mut f = Mat15::zeros();
+    let mut f = Gdyn::zeros();
     let (p, v, q, g, a) = (
         at(idx::PHI),
         at(idx::VEL),
@@ -167,85 +176,40 @@ pub fn q_continuous(noise: &ImuNoise) -> Mat15 {
 /// `N_DYN` x 15 top rows of `Phi - I` (the bias rows are zero).
 pub type Gdyn = SMatrix<f64, { idx::N_DYN }, { idx::N_SINS }>;
 
-/// Eq. (F.8)-(F.9) exploiting the structure (docs/filter.md, "Cost"):
-/// the bias rows of F are zero, so `(F dt)^2` needs only the top `N_DYN`
-/// rows, and with a diagonal `Qc` (eq. (F.7)) `Phi Qc Phi^T = Qc + G Qc +
-/// Qc G^T + G Qc G^T` costs one 9x15x9 product. Same result as
-/// [`discretise`] to rounding (tested).
-pub fn discretise_structured(
-    f: &Mat15,
-    qc_diag: &SVector<f64, { idx::N_SINS }>,
-    dt: f64,
-) -> (Gdyn, Mat15) {
-    debug_assert!(
-        f.fixed_rows::<{ idx::N_SINS - idx::N_DYN }>(idx::N_DYN)
-            .iter()
-            .all(|&x| x == 0.0),
-        "bias rows of F must be zero"
-    );
+/// Eq. (F.8'): `Phi = I + F dt + (F dt)^2 / 2` exploiting the zero bias rows
+/// of F (docs/filter.md, "Cost"): with `A = F_top dt` (from [`f_top`]),
+/// `(F dt)^2` has only the top rows `A[:, 0..9] A`, so `G = A + A[:, 0..9] A / 2`
+/// (9x9x15 instead of 15x15x15). The process noise `Qd` of (F.9) is not
+/// formed: [`crate::propagate`] folds it into the covariance propagation.
+/// Same `Phi` as [`discretise`] to rounding (tested).
+pub fn transition(f_top: &Gdyn, dt: f64) -> Gdyn {
     const D: usize = idx::N_DYN;
     const S: usize = idx::N_SINS;
-    // Top rows of F dt; its bias rows are zero, so (F dt)^2 = top[:, dyn] * top.
-    let top: Gdyn = f.fixed_rows::<D>(0) * dt;
-    let mut g: Gdyn = top;
-    gemm_acc(
+    let mut a = *f_top;
+    for x in a.as_mut_slice() {
+        *x *= dt;
+    }
+    let mut g = a;
+    // A has many structural zeros (3x3 blocks of F, eq. (F.1)): skip them.
+    gemm_acc_sparse_b(
         D,
         D,
         S,
         0.5,
-        top.as_slice(),
+        a.as_slice(),
         D,
-        top.as_slice(),
+        a.as_slice(),
         1,
         D,
         g.as_mut_slice(),
         D,
     );
-    // G Qc: column j of G scaled by qc_j.
-    let mut gq = g;
-    for (col, q) in gq.as_mut_slice().chunks_exact_mut(D).zip(qc_diag.iter()) {
-        for x in col {
-            *x *= q;
-        }
-    }
-    let half = 0.5 * dt;
-    // G Qc G^T (B = G^T).
-    let mut gqg = SMatrix::<f64, D, D>::zeros();
-    gemm_acc(
-        D,
-        S,
-        D,
-        1.0,
-        gq.as_slice(),
-        D,
-        g.as_slice(),
-        D,
-        1,
-        gqg.as_mut_slice(),
-        D,
-    );
-    // Qd = Qc dt + (G Qc + (G Qc)^T + G Qc G^T) dt / 2, on slices (column-major).
-    let mut qd = Mat15::zeros();
-    let (q, gqs, gqgs) = (qd.as_mut_slice(), gq.as_slice(), gqg.as_slice());
-    for j in 0..S {
-        q[j + j * S] = qc_diag[j] * dt;
-        for i in 0..D {
-            let x = half * gqs[i + j * D];
-            q[i + j * S] += x;
-            q[j + i * S] += x;
-        }
-    }
-    for j in 0..D {
-        for i in 0..D {
-            q[i + j * S] += half * gqgs[i + j * D];
-        }
-    }
-    (g, qd)
+    g
 }
 
 /// Discretise over `dt`, eq. (F.8)-(F.9): `Phi = I + F dt + (F dt)^2 / 2`,
 /// `Qd = (Phi Qc Phi^T + Qc) dt / 2` (trapezoidal). Dense: the reference for
-/// [`discretise_structured`], and used by the alignment filters.
+/// [`transition`] and [`crate::propagate`], and used by the alignment filters.
 pub fn discretise(f: &Mat15, qc: &Mat15, dt: f64) -> (Mat15, Mat15) {
     let fdt = f * dt;
     let phi = Mat15::identity() + fdt + 0.5 * fdt * fdt;

@@ -35,6 +35,76 @@ pub fn gemm_acc(
     }
 }
 
+/// [`gemm_acc`] for a sparse `B`: a zero `B[(p, j)]` adds nothing, so its
+/// column pass is skipped (same values; only a zero's sign may differ).
+/// For factors with many structural zeros, such as `F dt` (eq. (F.1)).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn gemm_acc_sparse_b(
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f64,
+    a: &[f64],
+    lda: usize,
+    b: &[f64],
+    b_rs: usize,
+    b_cs: usize,
+    c: &mut [f64],
+    ldc: usize,
+) {
+    for j in 0..n {
+        let cj = &mut c[j * ldc..j * ldc + m];
+        for p in 0..k {
+            let bpj = b[p * b_rs + j * b_cs];
+            if bpj == 0.0 {
+                continue;
+            }
+            let s = alpha * bpj;
+            let ap = &a[p * lda..p * lda + m];
+            for (ci, ai) in cj.iter_mut().zip(ap) {
+                *ci += ai * s;
+            }
+        }
+    }
+}
+
+/// `C[m x n] = alpha * A[m x k] * B[k x n]`, overwriting `C` (which need
+/// not be zeroed first: reused scratch). Same layout rules as [`gemm_acc`];
+/// `k >= 1`. Each element is summed in the same order as by [`gemm_acc`]
+/// onto zeros, so both give the same values (a zero's sign aside).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn gemm_into(
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f64,
+    a: &[f64],
+    lda: usize,
+    b: &[f64],
+    b_rs: usize,
+    b_cs: usize,
+    c: &mut [f64],
+    ldc: usize,
+) {
+    debug_assert!(k >= 1);
+    for j in 0..n {
+        let cj = &mut c[j * ldc..j * ldc + m];
+        let s = alpha * b[j * b_cs];
+        for (ci, ai) in cj.iter_mut().zip(&a[..m]) {
+            *ci = ai * s;
+        }
+        for p in 1..k {
+            let s = alpha * b[p * b_rs + j * b_cs];
+            let ap = &a[p * lda..p * lda + m];
+            for (ci, ai) in cj.iter_mut().zip(ap) {
+                *ci += ai * s;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,5 +145,82 @@ mod tests {
             9,
         );
         assert!((d - 0.5 * a * a.transpose()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn sparse_b_equals_dense() {
+        let a = SMatrix::<f64, 9, 15>::from_fn(|i, j| (i as f64 * 0.37 - j as f64 * 0.11).sin());
+        let b = SMatrix::<f64, 15, 25>::from_fn(|i, j| {
+            if (i * 7 + j * 3) % 4 == 0 {
+                0.0
+            } else {
+                (i as f64 * 0.13 + j as f64 * 0.7).cos()
+            }
+        });
+        let mut dense = SMatrix::<f64, 9, 25>::from_element(1.0);
+        let mut sparse = dense;
+        gemm_acc(
+            9,
+            15,
+            25,
+            0.5,
+            a.as_slice(),
+            9,
+            b.as_slice(),
+            1,
+            15,
+            dense.as_mut_slice(),
+            9,
+        );
+        gemm_acc_sparse_b(
+            9,
+            15,
+            25,
+            0.5,
+            a.as_slice(),
+            9,
+            b.as_slice(),
+            1,
+            15,
+            sparse.as_mut_slice(),
+            9,
+        );
+        assert_eq!(sparse, dense);
+    }
+
+    #[test]
+    fn into_overwrites_and_equals_acc_onto_zeros() {
+        let a = SMatrix::<f64, 9, 15>::from_fn(|i, j| (i as f64 * 0.37 - j as f64 * 0.11).sin());
+        let b = SMatrix::<f64, 15, 25>::from_fn(|i, j| (i as f64 * 0.13 + j as f64 * 0.7).cos());
+        let mut acc = SMatrix::<f64, 9, 25>::zeros();
+        gemm_acc(
+            9,
+            15,
+            25,
+            0.5,
+            a.as_slice(),
+            9,
+            b.as_slice(),
+            1,
+            15,
+            acc.as_mut_slice(),
+            9,
+        );
+        // Garbage in the output must not survive.
+        let mut into = SMatrix::<f64, 9, 25>::from_element(f64::NAN);
+        gemm_into(
+            9,
+            15,
+            25,
+            0.5,
+            a.as_slice(),
+            9,
+            b.as_slice(),
+            1,
+            15,
+            into.as_mut_slice(),
+            9,
+        );
+        assert_eq!(into, acc);
     }
 }

@@ -1,7 +1,6 @@
 //! A fixed-size error-state Kalman filter core: covariance propagation and the
 //! Joseph-form measurement update, generic over state and measurement sizes.
 //! Equations (K.1)-(K.4) in `docs/filter.md`.
-use crate::gemm::gemm_acc;
 use nalgebra::{SMatrix, SVector};
 
 /// Covariance and the operations on it. The error state itself is kept at
@@ -92,21 +91,22 @@ impl<const N: usize> Kf<N> {
         r: &SMatrix<f64, M, M>,
         gate: f64,
     ) -> Gated<N> {
-        // U^T = P H^T (P symmetric; B = H^T: B[(k, j)] = H[(j, k)]).
+        // U^T = P H^T (P symmetric), summed only over the columns of H that
+        // are not all zero (the LDV rows never touch POS or BA): the same
+        // sums as the dense product, without its zero terms.
+        let ps = self.p.as_slice();
         let mut ut = SMatrix::<f64, N, M>::zeros();
-        gemm_acc(
-            N,
-            N,
-            M,
-            1.0,
-            self.p.as_slice(),
-            N,
-            h.as_slice(),
-            M,
-            1,
-            ut.as_mut_slice(),
-            N,
-        );
+        for (c, pc) in ps.chunks_exact(N).enumerate() {
+            let hc: [f64; M] = std::array::from_fn(|j| h[(j, c)]);
+            if hc.iter().all(|&x| x == 0.0) {
+                continue;
+            }
+            for (uc, hj) in ut.as_mut_slice().chunks_exact_mut(N).zip(hc) {
+                for (u, x) in uc.iter_mut().zip(pc) {
+                    *u += x * hj;
+                }
+            }
+        }
         let s = h * ut + r;
         let Some(s_inv) = s.try_inverse() else {
             return Gated::Singular;
@@ -119,29 +119,29 @@ impl<const N: usize> Kf<N> {
         let k = ut * s_inv; // eq. (K.2)
         let dx = k * z; // eq. (K.3)
                         // eq. (K.4'): P - K U - (K U)^T + K S K^T = P + X + X^T with
-                        // X = K W, W = S K^T / 2 - U; W^T = (K S) / 2 - U^T.
+                        // X = K W, W = S K^T / 2 - U; W^T = (K S) / 2 - U^T. Upper triangle
+                        // of X + X^T, sum_m (K[i, m] W^T[j, m] + W^T[i, m] K[j, m]), computed
+                        // column by column (contiguous, no N x N temporary), then mirrored
+                        // (P is symmetric on entry).
         let wt = 0.5 * (k * s) - ut;
-        let mut x = SMatrix::<f64, N, N>::zeros();
-        gemm_acc(
-            N,
-            M,
-            N,
-            1.0,
-            k.as_slice(),
-            N,
-            wt.as_slice(),
-            N,
-            1,
-            x.as_mut_slice(),
-            N,
-        );
-        // P += X + X^T, upper triangle mirrored (P is symmetric on entry).
-        let (ps, xs) = (self.p.as_mut_slice(), x.as_slice());
+        let (ks, ws) = (k.as_slice(), wt.as_slice());
+        let ps = self.p.as_mut_slice();
         for j in 0..N {
-            for i in 0..=j {
-                let v = ps[i + j * N] + (xs[i + j * N] + xs[j + i * N]);
-                ps[i + j * N] = v;
-                ps[j + i * N] = v;
+            let len = j + 1;
+            let kc: [&[f64]; M] = std::array::from_fn(|m| &ks[m * N..m * N + len]);
+            let wc: [&[f64]; M] = std::array::from_fn(|m| &ws[m * N..m * N + len]);
+            let kj: [f64; M] = std::array::from_fn(|m| ks[j + m * N]);
+            let wj: [f64; M] = std::array::from_fn(|m| ws[j + m * N]);
+            let pc = &mut ps[j * N..j * N + len];
+            for i in 0..len {
+                let mut x = 0.0;
+                for m in 0..M {
+                    x += kc[m][i] * wj[m] + wc[m][i] * kj[m];
+                }
+                pc[i] += x;
+            }
+            for i in 0..j {
+                ps[j + i * N] = ps[i + j * N];
             }
         }
         Gated::Updated(UpdateOutcome { dx, nis })

@@ -1,18 +1,17 @@
 //! The calibration filter: 15 SINS error states plus the LDV calibration
 //! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
 use crate::calib::{CalibrationSigma, LdvCalibration, LdvModelKind};
-use crate::error_model::{Gdyn, ImuNoise, Mat15};
-use crate::gemm::gemm_acc;
+use crate::error_model::{self, Gdyn, ImuNoise, Mat15};
 use crate::idx::{self, at};
 use crate::kf::{Gated, Kf};
 use crate::ldv_meas::{HMat, MeasOptions};
+use crate::propagate::{self, PropWork};
 use crate::types::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
 
 /// Full state vector.
 pub type XVec = SVector<f64, { idx::N }>;
-/// Full covariance.
-pub type PMat = SMatrix<f64, { idx::N }, { idx::N }>;
+pub use crate::propagate::PMat;
 /// Covariance of the 8 calibration states.
 pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 
@@ -128,6 +127,12 @@ pub struct LdvFilter {
     pub cfg: LdvFilterConfig,
     /// Counters.
     pub counters: LdvCounters,
+    /// Diagonal of the continuous process noise `Qc`, eq. (F.7).
+    qc_diag: SVector<f64, { idx::N_SINS }>,
+    /// The first epoch of a propagation pair, waiting: (G, dt).
+    pending: Option<(Gdyn, f64)>,
+    /// Scratch of the covariance propagation.
+    work: PropWork,
 }
 
 impl LdvFilter {
@@ -162,108 +167,49 @@ impl LdvFilter {
             cal: cfg.prior,
             cfg,
             counters: LdvCounters::default(),
+            qc_diag: error_model::q_continuous(&cfg.noise).diagonal(),
+            pending: None,
+            work: PropWork::default(),
         }
     }
 
-    /// Covariance propagation with the structured transition of
-    /// [`crate::error_model::discretise_structured`], eq. (L.11'): with
-    /// `Phi = I + E`, `E` non-zero only in its top `N_DYN` rows (`G`),
-    /// `Phi P Phi^T = P + E P + (E P)^T + E P E^T`; `E P` is `G` times the
-    /// first 15 rows of P (9x15x25), `E P E^T` one 9x15x9 product. Same
-    /// result as [`LdvFilter::propagate`] to rounding (tested).
-    pub fn propagate_structured(&mut self, g: &Gdyn, qd: &Mat15) {
-        const D: usize = idx::N_DYN;
-        const S: usize = idx::N_SINS;
-        const N: usize = idx::N;
-        let p = &mut self.kf.p;
-        // E P = G P[0..15, :] (B = P: rows stride 1, columns stride N).
-        let mut gp = SMatrix::<f64, D, N>::zeros();
-        gemm_acc(
-            D,
-            S,
-            N,
-            1.0,
-            g.as_slice(),
-            D,
-            p.as_slice(),
-            1,
-            N,
-            gp.as_mut_slice(),
-            D,
-        );
-        // E P E^T = (E P)[:, 0..15] G^T (B = G^T: B[(k, j)] = G[(j, k)]).
-        let mut gpg = SMatrix::<f64, D, D>::zeros();
-        gemm_acc(
-            D,
-            S,
-            D,
-            1.0,
-            gp.as_slice(),
-            D,
-            g.as_slice(),
-            D,
-            1,
-            gpg.as_mut_slice(),
-            D,
-        );
-        // P += E P + (E P)^T + E P E^T + Qd, upper triangle computed and
-        // mirrored (P is symmetric on entry, so the result is exactly
-        // symmetric without a separate pass), region by region:
-        // E P is zero below row D, Qd outside the SINS block.
-        let (ps, gps, gpgs, qds) = (
-            p.as_mut_slice(),
-            gp.as_slice(),
-            gpg.as_slice(),
-            qd.as_slice(),
-        );
-        let mut add = |i: usize, j: usize, d: f64| {
-            let v = ps[i + j * N] + d;
-            ps[i + j * N] = v;
-            ps[j + i * N] = v;
-        };
-        for j in 0..D {
-            for i in 0..=j {
-                add(
-                    i,
-                    j,
-                    gps[i + j * D] + gps[j + i * D] + gpgs[i + j * D] + qds[i + j * S],
-                );
-            }
-        }
-        for j in D..S {
-            for i in 0..D {
-                add(i, j, gps[i + j * D] + qds[i + j * S]);
-            }
-            for i in D..=j {
-                add(i, j, qds[i + j * S]);
-            }
-        }
-        for j in S..N {
-            for i in 0..D {
-                add(i, j, gps[i + j * D]);
-            }
+    /// Covariance propagation over one IMU epoch with `g` from
+    /// [`crate::error_model::transition`]. Epochs are propagated in pairs,
+    /// eq. (L.11p): the first of a pair waits (`pending`) until the second
+    /// arrives or until P is needed (an update, [`LdvFilter::covariance`]),
+    /// when it is propagated alone, eq. (L.11''). Either way P equals the
+    /// epoch-by-epoch propagation to rounding (tested). The calibration
+    /// block, and so every calibration sigma, is not touched by propagation.
+    pub fn propagate(&mut self, g: &Gdyn, dt: f64) {
+        match self.pending.take() {
+            None => self.pending = Some((*g, dt)),
+            Some((g1, dt1)) => propagate::propagate_pair(
+                &mut self.kf.p,
+                (&g1, dt1),
+                (g, dt),
+                &self.qc_diag,
+                &mut self.work,
+            ),
         }
     }
 
-    /// Reference propagation (dense SINS block), eq. (L.11):
-    /// the calibration states have no dynamics and no noise, so with
-    /// `P = [A B; B^T C]`: `A <- Phi A Phi^T + Qd`, `B <- Phi B`, `C <- C`.
-    pub fn propagate(&mut self, phi: &Mat15, qd: &Mat15) {
-        let p = &mut self.kf.p;
-        let a = p.fixed_view::<15, 15>(0, 0).into_owned();
-        let b = p.fixed_view::<15, { idx::N - 15 }>(0, 15).into_owned();
-        let a1 = phi * a * phi.transpose() + qd;
-        let a1 = 0.5 * (a1 + a1.transpose());
-        let b1 = phi * b;
-        p.fixed_view_mut::<15, 15>(0, 0).copy_from(&a1);
-        p.fixed_view_mut::<15, { idx::N - 15 }>(0, 15)
-            .copy_from(&b1);
-        p.fixed_view_mut::<{ idx::N - 15 }, 15>(15, 0)
-            .copy_from(&b1.transpose());
+    /// Propagate a waiting epoch now, eq. (L.11'').
+    fn complete_propagation(&mut self) {
+        if let Some((g, dt)) = self.pending.take() {
+            propagate::propagate(&mut self.kf.p, &g, &self.qc_diag, dt, &mut self.work);
+        }
+    }
+
+    /// Reference propagation with the dense `Phi` and `Qd` of
+    /// [`crate::error_model::discretise`], eq. (L.11) (completes a waiting epoch first).
+    pub fn propagate_dense(&mut self, phi: &Mat15, qd: &Mat15) {
+        self.complete_propagation();
+        propagate::propagate_dense(&mut self.kf.p, phi, qd);
     }
 
     /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to feed back.
     pub fn update(&mut self, z: &Vec3, h: &HMat, r: &Mat3) -> (Option<XVec>, LdvOutcome) {
+        self.complete_propagation();
         match self.kf.update_gated(z, h, r, self.cfg.gate_nis) {
             Gated::Updated(out) => {
                 self.counters.updates += 1;
@@ -280,6 +226,7 @@ impl LdvFilter {
 
     /// Zero-velocity update: `z = v_n`, `H = [0 I 0 ...]`, noise `sigma_mps`.
     pub fn zupt(&mut self, v_n: &Vec3, sigma_mps: f64) -> Option<XVec> {
+        self.complete_propagation();
         let mut h = HMat::zeros();
         h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
             .copy_from(&Mat3::identity());
@@ -305,8 +252,9 @@ impl LdvFilter {
         c.pitch_c += dx[idx::PITCH_C];
     }
 
-    /// Full covariance.
-    pub fn covariance(&self) -> &PMat {
+    /// Full covariance at the latest epoch (completes a waiting propagation).
+    pub fn covariance(&mut self) -> &PMat {
+        self.complete_propagation();
         &self.kf.p
     }
 

@@ -48,6 +48,7 @@ pub mod ldv_filter;
 pub mod ldv_meas;
 pub mod mech;
 pub mod navigator;
+pub mod propagate;
 pub mod rotation;
 pub mod stationary;
 pub mod types;

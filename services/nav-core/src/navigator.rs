@@ -91,8 +91,6 @@ const QUEUE: usize = 8;
 struct Aided {
     sd: Strapdown,
     filt: LdvFilter,
-    /// Diagonal of the continuous process noise, eq. (F.7).
-    qc_diag: nalgebra::SVector<f64, { idx::N_SINS }>,
     bias_g_b: Vec3,
     bias_a_b: Vec3,
     prev: NavState,
@@ -177,7 +175,6 @@ impl Navigator {
                     prev: *sd.state(),
                     sd,
                     filt: LdvFilter::new(&p15, self.cfg.ldv),
-                    qc_diag: error_model::q_continuous(&self.cfg.ldv.noise).diagonal(),
                     bias_g_b: st.bias_g_b,
                     bias_a_b: st.bias_a_b,
                     dt_s: s.dt_s,
@@ -195,15 +192,25 @@ impl Navigator {
             }
             return Ok(());
         };
+        Self::navigate_epoch(a, &mut self.queue, s);
+        Ok(())
+    }
+
+    /// One IMU epoch after alignment: strapdown, covariance propagation,
+    /// then the queued LDV samples this epoch covers. Kept out of line so a
+    /// profiler can count the navigation phase alone
+    /// (`scripts/filter_instructions.sh`).
+    #[inline(never)]
+    fn navigate_epoch(a: &mut Aided, queue: &mut [Option<LdvSample>; QUEUE], s: &ImuIncrement) {
         let inc = align::correct(s, &a.bias_g_b, &a.bias_a_b);
         a.prev = *a.sd.state();
         a.v_prev_n = a.prev.v_n;
         a.sd.update(&inc);
         let s0 = a.prev;
         let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
-        let f = error_model::f_matrix(&s0.c_nb(), &s0.v_n, &s0.pos, &f_n);
-        let (g, qd) = error_model::discretise_structured(&f, &a.qc_diag, inc.dt_s);
-        a.filt.propagate_structured(&g, &qd);
+        let f = error_model::f_top(&s0.c_nb(), &s0.v_n, &s0.pos, &f_n);
+        let g = error_model::transition(&f, inc.dt_s);
+        a.filt.propagate(&g, inc.dt_s);
         a.dt_s = inc.dt_s;
         a.w_prev_b = a.w_cur_b;
         a.w_cur_b = inc.d_theta_b / inc.dt_s;
@@ -212,23 +219,22 @@ impl Navigator {
         // older than the previous epoch (possible after an IMU gap) is late.
         loop {
             let next = (0..QUEUE)
-                .filter(|&i| self.queue[i].is_some_and(|l| l.t_s <= s.t_s))
+                .filter(|&i| queue[i].is_some_and(|l| l.t_s <= s.t_s))
                 .min_by(|&i, &j| {
                     let (ti, tj) = (
-                        self.queue[i].map_or(0.0, |q| q.t_s),
-                        self.queue[j].map_or(0.0, |q| q.t_s),
+                        queue[i].map_or(0.0, |q| q.t_s),
+                        queue[j].map_or(0.0, |q| q.t_s),
                     );
                     ti.total_cmp(&tj)
                 });
             let Some(i) = next else { break };
-            let Some(l) = self.queue[i].take() else { break };
+            let Some(l) = queue[i].take() else { break };
             if l.t_s <= a.prev.t_s {
                 a.filt.counters.late += 1;
             } else {
                 Self::use_ldv(a, &l);
             }
         }
-        Ok(())
     }
 
     /// Push one LDV reading.
@@ -372,9 +378,11 @@ impl Navigator {
         }
     }
 
-    /// The full covariance (None during alignment).
-    pub fn covariance(&self) -> Option<&crate::ldv_filter::PMat> {
-        self.aided.as_ref().map(|a| a.filt.covariance())
+    /// The full covariance at the latest epoch (None during alignment).
+    /// Takes `&mut`: it completes a covariance propagation that waits for
+    /// the second epoch of its pair ([`LdvFilter::propagate`]).
+    pub fn covariance(&mut self) -> Option<&crate::ldv_filter::PMat> {
+        self.aided.as_mut().map(|a| a.filt.covariance())
     }
 
     /// IMU samples rejected by the input rule.

@@ -34,7 +34,6 @@ fn structured_propagation_matches_dense_over_a_drive() {
         pos: t0.pos_b,
     });
     let qc = error_model::q_continuous(&ImuNoise::navigation_grade());
-    let qd_diag = qc.diagonal();
     // A realistic start: the alignment's SINS covariance and the prior.
     let mut p15 = Mat15::zeros();
     for (i, s) in [
@@ -46,30 +45,41 @@ fn structured_propagation_matches_dense_over_a_drive() {
         p15[(i, i)] = s * s;
     }
     let mut dense = LdvFilter::new(&p15, LdvFilterConfig::default());
-    let mut fast = dense.clone();
-    let (mut worst_phi, mut worst_qd, mut worst_p) = (0.0f64, 0.0f64, 0.0f64);
-    for inc in &rec.imu {
+    // Read every epoch: each epoch propagated alone (L.11''); read every
+    // 101st: epochs in pairs (L.11p), a lone one before each odd read.
+    let mut single = dense.clone();
+    let mut paired = dense.clone();
+    let (mut worst_phi, mut worst_single, mut worst_paired) = (0.0f64, 0.0f64, 0.0f64);
+    for (k, inc) in rec.imu.iter().enumerate() {
         let s = *sd.state();
         sd.update(inc);
         let f_n = s.c_nb() * inc.d_v_b / inc.dt_s;
         let f = error_model::f_matrix(&s.c_nb(), &s.v_n, &s.pos, &f_n);
         let (phi, qd) = error_model::discretise(&f, &qc, inc.dt_s);
-        let (g, qd_s) = error_model::discretise_structured(&f, &qd_diag, inc.dt_s);
+        let f_top = error_model::f_top(&s.c_nb(), &s.v_n, &s.pos, &f_n);
+        assert_eq!(f.fixed_rows::<{ idx::N_DYN }>(0), f_top);
+        let g = error_model::transition(&f_top, inc.dt_s);
         let mut phi_s = Mat15::identity();
         let mut top = phi_s.fixed_rows_mut::<{ idx::N_DYN }>(0);
         top += g;
         worst_phi = worst_phi.max((phi_s - phi).norm() / phi.norm());
-        worst_qd = worst_qd.max((qd_s - qd).norm() / qd.norm());
-        dense.propagate(&phi, &qd);
-        fast.propagate_structured(&g, &qd_s);
-        worst_p = worst_p.max(rel(fast.covariance(), dense.covariance()));
+        dense.propagate_dense(&phi, &qd);
+        single.propagate(&g, inc.dt_s);
+        paired.propagate(&g, inc.dt_s);
+        let p_dense = *dense.covariance();
+        worst_single = worst_single.max(rel(single.covariance(), &p_dense));
+        if k % 101 == 100 {
+            let p = paired.covariance();
+            assert_eq!(*p, p.transpose(), "epoch {k}: not exactly symmetric");
+            worst_paired = worst_paired.max(rel(p, &p_dense));
+        }
     }
     println!(
-        "{} epochs: worst relative difference Phi {worst_phi:.1e}, Qd {worst_qd:.1e}, P {worst_p:.1e}",
+        "{} epochs: worst relative difference Phi {worst_phi:.1e}; P epoch by epoch {worst_single:.1e}, in pairs {worst_paired:.1e}",
         rec.imu.len()
     );
-    assert!(worst_phi < 1e-12 && worst_qd < 1e-12);
-    assert!(worst_p < 1e-9);
+    assert!(worst_phi < 1e-12);
+    assert!(worst_single < 1e-9 && worst_paired < 1e-9);
 }
 
 #[test]

@@ -8,7 +8,7 @@ use nav_core::navigator::{LdvSample, Navigator};
 pub fn replay(
     rec: &Recording,
     nav: &mut Navigator,
-    mut each: impl FnMut(usize, &Navigator),
+    mut each: impl FnMut(usize, &mut Navigator),
 ) -> u64 {
     let mut j = 0;
     let mut errors = 0;

@@ -1,5 +1,6 @@
 //! What the engine tells its shell: state, counters, alarms (read-only
-//! views of `Fusion`, apart from the NIS mean that resets on reading).
+//! views of `Fusion`, apart from the NIS mean that resets on reading and the
+//! covariance, which completes a waiting propagation step).
 use super::Fusion;
 use crate::timeguard::GuardCounters;
 use ldvnav_types::alarms;
@@ -28,9 +29,10 @@ impl Fusion {
         (self.imu_guard.counters, self.ldv_guard.counters)
     }
 
-    /// The full error-state covariance, while a filter runs.
-    pub fn covariance(&self) -> Option<&nav_core::ldv_filter::PMat> {
-        self.nav.as_ref().and_then(|n| n.covariance())
+    /// The full error-state covariance at the latest epoch, while a filter
+    /// runs (`&mut`: see `Navigator::covariance`).
+    pub fn covariance(&mut self) -> Option<&nav_core::ldv_filter::PMat> {
+        self.nav.as_mut().and_then(|n| n.covariance())
     }
 
     /// Phase for the status message.

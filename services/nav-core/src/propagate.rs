@@ -1,0 +1,227 @@
+//! Covariance propagation of the calibration filter over one IMU epoch,
+//! eq. (L.11'') of docs/filter.md ("Cost"): `P <- Phi P Phi^T + Qd` with
+//! `Phi = I + E` from [`crate::error_model::transition`] and the trapezoidal
+//! `Qd` of eq. (F.9), without forming `Phi`, `Qd` or any 15x15 or 25x25
+//! temporary, and with no zeroing of scratch. The dense
+//! [`propagate_dense`] is the reference it is tested against.
+//!
+//! Derivation: `E = [G; 0]` (top `N_DYN` rows), `Qc` diagonal (F.7), so
+//! `Qd = Qc dt + (E Qc + Qc E^T + E Qc E^T) dt / 2` and
+//! ```text
+//! Phi P Phi^T + Qd = P + Y + Y^T + Y[:, 0..15] G^T + Qc dt,
+//!     Y = G P[0..15, :] + (dt / 2) G Qc          (N_DYN x N)
+//! ```
+//! (`E P E^T + E Qc E^T dt/2 = (G P_ss + G Qc dt/2) G^T`). `Y` is non-zero
+//! in the top rows only, so P changes in its first `N_DYN` rows and columns
+//! and in the bias diagonal; the calibration block needs no work.
+use crate::error_model::{Gdyn, Mat15};
+use crate::gemm::{gemm_acc, gemm_into};
+use crate::idx;
+use nalgebra::{SMatrix, SVector};
+
+const D: usize = idx::N_DYN;
+const S: usize = idx::N_SINS;
+const N: usize = idx::N;
+
+/// The full covariance.
+pub type PMat = SMatrix<f64, N, N>;
+
+/// Scratch for the propagation, kept with the filter so the hot path
+/// neither allocates nor zeroes (every element is overwritten before it is read).
+#[derive(Debug, Clone)]
+pub struct PropWork {
+    /// `Y` of eq. (L.11'') and (L.11p).
+    y: SMatrix<f64, D, N>,
+    /// `Y[:, 0..15] G^T` (plus a pair's `c2 G2 Qc G2^T`).
+    ygt: SMatrix<f64, D, D>,
+    /// A pair's `c2 G2 Qc`.
+    t: Gdyn,
+}
+
+impl Default for PropWork {
+    fn default() -> Self {
+        Self {
+            y: SMatrix::zeros(),
+            ygt: SMatrix::zeros(),
+            t: Gdyn::zeros(),
+        }
+    }
+}
+
+/// `P <- Phi P Phi^T + Qd` over one epoch, eq. (L.11''): `g` the top rows of
+/// `Phi - I`, `qc_diag` the diagonal of `Qc` (F.7), `dt` the epoch's
+/// interval. P is symmetric on entry and exactly symmetric on return (upper
+/// triangle computed, mirrored).
+pub fn propagate(p: &mut PMat, g: &Gdyn, qc_diag: &SVector<f64, S>, dt: f64, w: &mut PropWork) {
+    apply(p, g, 0.5 * dt, None, dt, qc_diag, w);
+}
+
+/// Two epochs at once, eq. (L.11p): the same P as [`propagate`] over `g1`,
+/// `dt1` then over `g2`, `dt2` (to rounding), for one `Y` product instead of
+/// two. With `Phi12 = Phi2 Phi1 = I + [G12; 0]`, `G12 = G1 + G2 + G2[:, 0..9] G1`,
+/// and the trapezoidal `Qd_k = (Qc + Phi_k Qc Phi_k^T) dt_k / 2` (F.9):
+/// ```text
+/// Phi2 (Phi1 P Phi1^T + Qd1) Phi2^T + Qd2
+///   = Phi12 (P + c1 Qc) Phi12^T + c2 Phi2 Qc Phi2^T + c3 Qc,
+///     c1 = dt1 / 2, c2 = (dt1 + dt2) / 2, c3 = dt2 / 2.
+/// ```
+pub fn propagate_pair(
+    p: &mut PMat,
+    (g1, dt1): (&Gdyn, f64),
+    (g2, dt2): (&Gdyn, f64),
+    qc_diag: &SVector<f64, S>,
+    w: &mut PropWork,
+) {
+    // G12 = G1 + G2 + G2[:, 0..9] G1 (B = G1: rows stride 1, columns stride D).
+    let mut g12 = g1 + g2;
+    gemm_acc(
+        D,
+        D,
+        S,
+        1.0,
+        g2.as_slice(),
+        D,
+        g1.as_slice(),
+        1,
+        D,
+        g12.as_mut_slice(),
+        D,
+    );
+    apply(
+        p,
+        &g12,
+        0.5 * dt1,
+        Some((g2, 0.5 * (dt1 + dt2))),
+        dt1 + dt2,
+        qc_diag,
+        w,
+    );
+}
+
+/// `P <- P + Y + Y^T + Y[:, 0..15] G^T + q_dt Qc`, `Y = G P[0..15, :] + c_y G Qc`:
+/// the kernel of (L.11'') and (L.11p); for a pair, `extra = (G2, c2)` adds
+/// `c2 (G2 Qc + Qc G2^T + G2 Qc G2^T)`.
+fn apply(
+    p: &mut PMat,
+    g: &Gdyn,
+    c_y: f64,
+    extra: Option<(&Gdyn, f64)>,
+    q_dt: f64,
+    qc_diag: &SVector<f64, S>,
+    w: &mut PropWork,
+) {
+    // Y = G P[0..15, :] (B = P: rows stride 1, columns stride N).
+    gemm_into(
+        D,
+        S,
+        N,
+        1.0,
+        g.as_slice(),
+        D,
+        p.as_slice(),
+        1,
+        N,
+        w.y.as_mut_slice(),
+        D,
+    );
+    // Y[:, 0..15] += c_y G Qc.
+    for_scaled_columns(g, qc_diag, c_y, w.y.as_mut_slice(), |y, x| *y += x);
+    // Y[:, 0..15] G^T (B = G^T: B[(k, j)] = G[(j, k)]).
+    gemm_into(
+        D,
+        S,
+        D,
+        1.0,
+        w.y.as_slice(),
+        D,
+        g.as_slice(),
+        D,
+        1,
+        w.ygt.as_mut_slice(),
+        D,
+    );
+    if let Some((g2, c2)) = extra {
+        // T = c2 G2 Qc; Y G^T += T G2^T; Y += T.
+        for_scaled_columns(g2, qc_diag, c2, w.t.as_mut_slice(), |t, x| *t = x);
+        gemm_acc(
+            D,
+            S,
+            D,
+            1.0,
+            w.t.as_slice(),
+            D,
+            g2.as_slice(),
+            D,
+            1,
+            w.ygt.as_mut_slice(),
+            D,
+        );
+        for (y, t) in w.y.as_mut_slice().iter_mut().zip(w.t.as_slice()) {
+            *y += t;
+        }
+    }
+    let (ps, ys, yg) = (p.as_mut_slice(), w.y.as_slice(), w.ygt.as_slice());
+    // Top-left N_DYN block: P + Y + Y^T + Y G^T + Qc q_dt, upper triangle
+    // computed and mirrored.
+    for j in 0..D {
+        for i in 0..=j {
+            let mut d = (ys[i + j * D] + ys[j + i * D]) + yg[i + j * D];
+            if i == j {
+                d += qc_diag[i] * q_dt;
+            }
+            let v = ps[i + j * N] + d;
+            ps[i + j * N] = v;
+            ps[j + i * N] = v;
+        }
+    }
+    // Columns N_DYN..N: rows 0..N_DYN gain Y (contiguous in both), then
+    // mirrored into row j, columns 0..N_DYN (strided).
+    for j in D..N {
+        let (col, yc) = (&mut ps[j * N..j * N + D], &ys[j * D..j * D + D]);
+        for (x, y) in col.iter_mut().zip(yc) {
+            *x += y;
+        }
+        for i in 0..D {
+            ps[j + i * N] = ps[i + j * N];
+        }
+    }
+    // Bias diagonal: Qc q_dt (Y does not reach the bias-bias block).
+    for j in D..S {
+        ps[j + j * N] += qc_diag[j] * q_dt;
+    }
+}
+
+/// `op(out[i, j], c qc_j G[i, j])` over the first 15 columns of `out` (N_DYN rows).
+fn for_scaled_columns(
+    g: &Gdyn,
+    qc_diag: &SVector<f64, S>,
+    c: f64,
+    out: &mut [f64],
+    op: impl Fn(&mut f64, f64),
+) {
+    for ((oc, gc), q) in out
+        .chunks_exact_mut(D)
+        .zip(g.as_slice().chunks_exact(D))
+        .zip(qc_diag.iter())
+    {
+        let s = c * q;
+        for (o, g) in oc.iter_mut().zip(gc) {
+            op(o, g * s);
+        }
+    }
+}
+
+/// Reference propagation (dense SINS block), eq. (L.11): the calibration
+/// states have no dynamics and no noise, so with `P = [A B; B^T C]`:
+/// `A <- Phi A Phi^T + Qd`, `B <- Phi B`, `C <- C`.
+pub fn propagate_dense(p: &mut PMat, phi: &Mat15, qd: &Mat15) {
+    let a = p.fixed_view::<S, S>(0, 0).into_owned();
+    let b = p.fixed_view::<S, { N - S }>(0, S).into_owned();
+    let a1 = phi * a * phi.transpose() + qd;
+    let a1 = 0.5 * (a1 + a1.transpose());
+    let b1 = phi * b;
+    p.fixed_view_mut::<S, S>(0, 0).copy_from(&a1);
+    p.fixed_view_mut::<S, { N - S }>(0, S).copy_from(&b1);
+    p.fixed_view_mut::<{ N - S }, S>(S, 0)
+        .copy_from(&b1.transpose());
+}
