@@ -7,6 +7,7 @@ use crate::error_model::{self, ImuNoise, Mat15};
 use crate::idx::{self, at};
 use crate::kf::Kf;
 use crate::mech::Strapdown;
+use crate::small_rotation::quat_exp;
 use crate::types::{Geodetic, ImuIncrement, Mat3, NavState, Vec3};
 use nalgebra::{SMatrix, SVector, UnitQuaternion};
 
@@ -225,7 +226,7 @@ pub fn feedback(s: &NavState, dx15: &SVector<f64, { idx::N_SINS }>) -> NavState 
     // conversion, which is iterative in nalgebra).
     NavState {
         t_s: s.t_s,
-        q_nb: UnitQuaternion::from_scaled_axis(phi) * s.q_nb,
+        q_nb: quat_exp(&phi) * s.q_nb,
         v_n: s.v_n - dv,
         pos: Geodetic::from_vec(&(s.pos.as_vec() - dp)),
     }

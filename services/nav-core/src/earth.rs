@@ -1,6 +1,7 @@
 //! WGS-84 Earth model: radii of curvature, normal gravity, Earth and
 //! transport rates in ENU, geodetic/ECEF/local-ENU conversions.
 //! Equations are numbered as in `docs/earth-and-mechanisation.md`.
+use crate::lat_trig::LatTrig;
 use crate::types::{Geodetic, Mat3, Vec3};
 
 /// WGS-84 semi-major axis, m.
@@ -32,7 +33,13 @@ pub struct Radii {
 /// Eq. (E.1): `RM = a (1-e^2) / (1 - e^2 sin^2 L)^1.5`, `RN = a / sqrt(1 - e^2 sin^2 L)`.
 #[inline]
 pub fn radii(lat_rad: f64) -> Radii {
-    let s = lat_rad.sin();
+    radii_t(&LatTrig::new(lat_rad))
+}
+
+/// [`radii`] from a latitude's [`LatTrig`].
+#[inline]
+pub fn radii_t(t: &LatTrig) -> Radii {
+    let s = t.sin;
     let w = 1.0 - E2 * s * s;
     let sw = w.sqrt();
     Radii {
@@ -45,7 +52,13 @@ pub fn radii(lat_rad: f64) -> Radii {
 /// the ellipsoid with the second-order height correction.
 #[inline]
 pub fn gravity(lat_rad: f64, h_m: f64) -> f64 {
-    let s2 = lat_rad.sin().powi(2);
+    gravity_t(&LatTrig::new(lat_rad), h_m)
+}
+
+/// [`gravity`] from a latitude's [`LatTrig`].
+#[inline]
+pub fn gravity_t(t: &LatTrig, h_m: f64) -> f64 {
+    let s2 = t.sin.powi(2);
     let g0 = GAMMA_E * (1.0 + SOMIGLIANA_K * s2) / (1.0 - E2 * s2).sqrt();
     g0 * (1.0 - 2.0 / A * (1.0 + F + GRAV_M - 2.0 * F * s2) * h_m + 3.0 * h_m * h_m / (A * A))
 }
@@ -53,8 +66,12 @@ pub fn gravity(lat_rad: f64, h_m: f64) -> f64 {
 /// Partial derivatives of [`gravity`] with respect to latitude and height,
 /// `(dg/dL, dg/dh)`, computed analytically from eq. (E.2).
 pub fn gravity_partials(lat_rad: f64, h_m: f64) -> (f64, f64) {
-    let s = lat_rad.sin();
-    let c = lat_rad.cos();
+    gravity_partials_t(&LatTrig::new(lat_rad), h_m)
+}
+
+/// [`gravity_partials`] from a latitude's [`LatTrig`].
+pub fn gravity_partials_t(t: &LatTrig, h_m: f64) -> (f64, f64) {
+    let (s, c) = (t.sin, t.cos);
     let s2 = s * s;
     let w = 1.0 - E2 * s2;
     let g0 = GAMMA_E * (1.0 + SOMIGLIANA_K * s2) / w.sqrt();
@@ -71,28 +88,46 @@ pub fn gravity_partials(lat_rad: f64, h_m: f64) -> (f64, f64) {
 /// Gravity vector in n (ENU): `[0, 0, -g]`.
 #[inline]
 pub fn g_n(pos: &Geodetic) -> Vec3 {
-    Vec3::new(0.0, 0.0, -gravity(pos.lat_rad, pos.h_m))
+    g_n_t(pos, &LatTrig::new(pos.lat_rad))
+}
+
+/// [`g_n`] with `t` the [`LatTrig`] of `pos.lat_rad`.
+#[inline]
+pub fn g_n_t(pos: &Geodetic, t: &LatTrig) -> Vec3 {
+    Vec3::new(0.0, 0.0, -gravity_t(t, pos.h_m))
 }
 
 /// Earth rate in n axes, eq. (E.3): `w_ie_n = [0, w cos L, w sin L]`.
 #[inline]
 pub fn w_ie_n(lat_rad: f64) -> Vec3 {
-    let (s, c) = lat_rad.sin_cos();
-    Vec3::new(0.0, W_IE * c, W_IE * s)
+    w_ie_n_t(&LatTrig::new(lat_rad))
+}
+
+/// [`w_ie_n`] from a latitude's [`LatTrig`].
+#[inline]
+pub fn w_ie_n_t(t: &LatTrig) -> Vec3 {
+    Vec3::new(0.0, W_IE * t.cos, W_IE * t.sin)
 }
 
 /// Transport rate in n axes, eq. (E.4):
 /// `w_en_n = [-vN/(RM+h), vE/(RN+h), vE tan L/(RN+h)]`.
 #[inline]
 pub fn w_en_n(pos: &Geodetic, v_n: &Vec3) -> Vec3 {
-    let r = radii(pos.lat_rad);
-    let rmh = r.rm + pos.h_m;
-    let rnh = r.rn + pos.h_m;
-    Vec3::new(
-        -v_n[1] / rmh,
-        v_n[0] / rnh,
-        v_n[0] * pos.lat_rad.tan() / rnh,
-    )
+    w_en_n_t(pos, &LatTrig::new(pos.lat_rad), v_n)
+}
+
+/// [`w_en_n`] with `t` the [`LatTrig`] of `pos.lat_rad`.
+#[inline]
+pub fn w_en_n_t(pos: &Geodetic, t: &LatTrig, v_n: &Vec3) -> Vec3 {
+    w_en_n_r(&radii_t(t), pos.h_m, t, v_n)
+}
+
+/// [`w_en_n`] from the radii `r` and [`LatTrig`] `t` of the latitude, at height `h_m`.
+#[inline]
+pub fn w_en_n_r(r: &Radii, h_m: f64, t: &LatTrig, v_n: &Vec3) -> Vec3 {
+    let rmh = r.rm + h_m;
+    let rnh = r.rn + h_m;
+    Vec3::new(-v_n[1] / rmh, v_n[0] / rnh, v_n[0] * t.tan() / rnh)
 }
 
 /// Rate of change of `[lat, lon, h]` for a velocity, eq. (E.5).

@@ -4,6 +4,7 @@
 use crate::earth;
 use crate::gemm::gemm_acc_sparse_b;
 use crate::idx::{self, at};
+use crate::lat_trig::LatTrig;
 use crate::rotation::skew;
 use crate::types::{Geodetic, Mat3, Vec3};
 use nalgebra::SMatrix;
@@ -57,15 +58,20 @@ pub struct EarthPartials {
 /// Eq. (F.2)-(F.6). The latitude derivatives of RM and RN are dropped (their
 /// effect is below 1e-3 of the kept terms), as in PSINS.
 pub fn earth_partials(pos: &Geodetic, v_n: &Vec3) -> EarthPartials {
-    let r = earth::radii(pos.lat_rad);
+    earth_partials_t(pos, &LatTrig::new(pos.lat_rad), v_n)
+}
+
+/// [`earth_partials`] with `t` the [`LatTrig`] of `pos.lat_rad`.
+pub fn earth_partials_t(pos: &Geodetic, t: &LatTrig, v_n: &Vec3) -> EarthPartials {
+    let r = earth::radii_t(t);
     let rmh = r.rm + pos.h_m;
     let rnh = r.rn + pos.h_m;
-    let (sl, cl) = pos.lat_rad.sin_cos();
+    let (sl, cl) = (t.sin, t.cos);
     let tl = sl / cl;
     let secl = 1.0 / cl;
     let (ve, vn) = (v_n[0], v_n[1]);
     let w = earth::W_IE;
-    let (dg_dl, dg_dh) = earth::gravity_partials(pos.lat_rad, pos.h_m);
+    let (dg_dl, dg_dh) = earth::gravity_partials_t(t, pos.h_m);
     EarthPartials {
         dwie_dp: Mat3::new(0.0, 0.0, 0.0, -w * sl, 0.0, 0.0, w * cl, 0.0, 0.0),
         dwen_dv: Mat3::new(
@@ -125,9 +131,15 @@ pub fn f_matrix(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Mat15 {
 /// The top `N_DYN` rows of [`f_matrix`] (PHI, VEL, POS), the only non-zero
 /// ones: the bias rows of eq. (F.1) are zero.
 pub fn f_top(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Gdyn {
-    let w_ie = earth::w_ie_n(pos.lat_rad);
-    let w_en = earth::w_en_n(pos, v_n);
-    let d = earth_partials(pos, v_n);
+    f_top_t(c_nb, v_n, pos, &LatTrig::new(pos.lat_rad), f_n)
+}
+
+/// [`f_top`] with `t` the [`LatTrig`] of `pos.lat_rad`.
+pub fn f_top_t(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, t: &LatTrig, f_n: &Vec3) -> Gdyn {
+    let t = *t;
+    let w_ie = earth::w_ie_n_t(&t);
+    let w_en = earth::w_en_n_t(pos, &t, v_n);
+    let d = earth_partials_t(pos, &t, v_n);
     let vx = skew(v_n);
     let mut f = Gdyn::zeros();
     let (p, v, q, g, a) = (

@@ -129,6 +129,7 @@ pub struct InsState {
 // One Stage lives inside each Ins; keeping the variants unboxed means no
 // allocation at phase changes.
 #[allow(clippy::large_enum_variant)]
+#[derive(Clone)]
 enum Stage {
     Coarse(CoarseAccumulator),
     Fine(FineAlign),
@@ -139,6 +140,7 @@ enum Stage {
 }
 
 /// The inertial navigator with its static alignment.
+#[derive(Clone)]
 pub struct Ins {
     cfg: InsConfig,
     qc: Mat15,

@@ -91,18 +91,37 @@ impl<const N: usize> Kf<N> {
         r: &SMatrix<f64, M, M>,
         gate: f64,
     ) -> Gated<N> {
+        self.update_gated_leading::<M, N>(z, h, r, gate)
+    }
+
+    /// [`Kf::update_gated`] when only the leading `NA` states are in use: the
+    /// rows and columns of P beyond them are zero (a state that is switched
+    /// off), so they stay zero and the products skip them. Same result.
+    pub fn update_gated_leading<const M: usize, const NA: usize>(
+        &mut self,
+        z: &SVector<f64, M>,
+        h: &SMatrix<f64, M, N>,
+        r: &SMatrix<f64, M, M>,
+        gate: f64,
+    ) -> Gated<N> {
+        let n = NA;
+        debug_assert!(n <= N);
+        debug_assert!(
+            (n..N).all(|i| (0..N).all(|j| self.p[(i, j)] == 0.0)),
+            "P beyond the leading {n} states must be zero"
+        );
         // U^T = P H^T (P symmetric), summed only over the columns of H that
         // are not all zero (the LDV rows never touch POS or BA): the same
         // sums as the dense product, without its zero terms.
         let ps = self.p.as_slice();
         let mut ut = SMatrix::<f64, N, M>::zeros();
-        for (c, pc) in ps.chunks_exact(N).enumerate() {
+        for (c, pc) in ps.chunks_exact(N).take(n).enumerate() {
             let hc: [f64; M] = std::array::from_fn(|j| h[(j, c)]);
             if hc.iter().all(|&x| x == 0.0) {
                 continue;
             }
             for (uc, hj) in ut.as_mut_slice().chunks_exact_mut(N).zip(hc) {
-                for (u, x) in uc.iter_mut().zip(pc) {
+                for (u, x) in uc[..n].iter_mut().zip(&pc[..n]) {
                     *u += x * hj;
                 }
             }
@@ -126,7 +145,7 @@ impl<const N: usize> Kf<N> {
         let wt = 0.5 * (k * s) - ut;
         let (ks, ws) = (k.as_slice(), wt.as_slice());
         let ps = self.p.as_mut_slice();
-        for j in 0..N {
+        for j in 0..n {
             let len = j + 1;
             let kc: [&[f64]; M] = std::array::from_fn(|m| &ks[m * N..m * N + len]);
             let wc: [&[f64]; M] = std::array::from_fn(|m| &ws[m * N..m * N + len]);

@@ -129,6 +129,9 @@ pub struct LdvFilter {
     pub counters: LdvCounters,
     /// Diagonal of the continuous process noise `Qc`, eq. (F.7).
     qc_diag: SVector<f64, { idx::N_SINS }>,
+    /// States in use: all of them, or the paper's 23 when the optional slip
+    /// and pitch-compliance states (the last two) are off and so stay zero.
+    n_active: usize,
     /// The first epoch of a propagation pair, waiting: (G, dt).
     pending: Option<(Gdyn, f64)>,
     /// Scratch of the covariance propagation.
@@ -168,6 +171,11 @@ impl LdvFilter {
             cfg,
             counters: LdvCounters::default(),
             qc_diag: error_model::q_continuous(&cfg.noise).diagonal(),
+            n_active: if cfg.meas.slip_state || cfg.meas.pitch_state {
+                idx::N
+            } else {
+                idx::SLIP
+            },
             pending: None,
             work: PropWork::default(),
         }
@@ -188,6 +196,7 @@ impl LdvFilter {
                 (&g1, dt1),
                 (g, dt),
                 &self.qc_diag,
+                self.n_active,
                 &mut self.work,
             ),
         }
@@ -196,7 +205,14 @@ impl LdvFilter {
     /// Propagate a waiting epoch now, eq. (L.11'').
     fn complete_propagation(&mut self) {
         if let Some((g, dt)) = self.pending.take() {
-            propagate::propagate(&mut self.kf.p, &g, &self.qc_diag, dt, &mut self.work);
+            propagate::propagate(
+                &mut self.kf.p,
+                &g,
+                &self.qc_diag,
+                dt,
+                self.n_active,
+                &mut self.work,
+            );
         }
     }
 
@@ -210,7 +226,7 @@ impl LdvFilter {
     /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to feed back.
     pub fn update(&mut self, z: &Vec3, h: &HMat, r: &Mat3) -> (Option<XVec>, LdvOutcome) {
         self.complete_propagation();
-        match self.kf.update_gated(z, h, r, self.cfg.gate_nis) {
+        match self.gated(z, h, r, self.cfg.gate_nis) {
             Gated::Updated(out) => {
                 self.counters.updates += 1;
                 self.apply_cal(&out.dx);
@@ -231,12 +247,22 @@ impl LdvFilter {
         h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
             .copy_from(&Mat3::identity());
         let r = Mat3::identity() * sigma_mps.powi(2);
-        let Gated::Updated(out) = self.kf.update_gated(v_n, &h, &r, f64::INFINITY) else {
+        let Gated::Updated(out) = self.gated(v_n, &h, &r, f64::INFINITY) else {
             return None;
         };
         self.counters.zupts += 1;
         self.apply_cal(&out.dx);
         Some(out.dx)
+    }
+
+    /// The gated Joseph update over the states in use.
+    fn gated(&mut self, z: &Vec3, h: &HMat, r: &Mat3, gate: f64) -> Gated<{ idx::N }> {
+        if self.n_active == idx::SLIP {
+            self.kf
+                .update_gated_leading::<3, { idx::SLIP }>(z, h, r, gate)
+        } else {
+            self.kf.update_gated(z, h, r, gate)
+        }
     }
 
     /// Closed-loop feedback of the calibration part, eq. (L.14): `theta <- theta + dtheta`.

@@ -88,8 +88,19 @@ pub fn misalignment(phi_x: f64, phi_z: f64, exact: bool) -> [Mat3; 6] {
 
 /// Evaluate the model at the current estimates, eq. (L.1)-(L.9).
 pub fn measure(inp: &MeasInput, cal: &LdvCalibration, opt: &MeasOptions) -> MeasOut {
-    let [c_bm, dbm_x, dbm_z, c_mb, dmb_x, dmb_z] =
-        misalignment(cal.phi_x, cal.phi_z, opt.exact_rotation);
+    let mis = misalignment(cal.phi_x, cal.phi_z, opt.exact_rotation);
+    measure_with(inp, cal, opt, &mis)
+}
+
+/// [`measure`] with `mis = misalignment(cal.phi_x, cal.phi_z, opt.exact_rotation)`
+/// already computed by the caller.
+pub fn measure_with(
+    inp: &MeasInput,
+    cal: &LdvCalibration,
+    opt: &MeasOptions,
+    mis: &[Mat3; 6],
+) -> MeasOut {
+    let [c_bm, dbm_x, dbm_z, c_mb, dmb_x, dmb_z] = *mis;
     let c_nm = inp.c_nb * c_bm;
     let w = c_mb * inp.w_eb_b; // w_em_m (L.1)
     let y = inp.reading_mps;

@@ -44,12 +44,14 @@ pub mod gemm;
 pub mod idx;
 pub mod ins;
 pub mod kf;
+pub mod lat_trig;
 pub mod ldv_filter;
 pub mod ldv_meas;
 pub mod mech;
 pub mod navigator;
 pub mod propagate;
 pub mod rotation;
+pub mod small_rotation;
 pub mod stationary;
 pub mod types;
 

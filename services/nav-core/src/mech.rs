@@ -3,7 +3,9 @@
 //! after Savage (1998) and Shin (2001) as used by KF-GINS, rewritten for an
 //! ENU navigation frame. Equations: `docs/earth-and-mechanisation.md` (M.1)-(M.8).
 use crate::earth;
+use crate::lat_trig::LatTrig;
 use crate::rotation::skew;
+use crate::small_rotation::quat_exp;
 use crate::types::{Geodetic, ImuIncrement, Mat3, NavState, Vec3};
 use nalgebra::UnitQuaternion;
 
@@ -48,7 +50,9 @@ impl Strapdown {
 
     /// Advance by one IMU epoch whose increments have already been corrected
     /// for sensor errors. The caller validates the sample (finite, dt > 0).
-    pub fn update(&mut self, inc: &ImuIncrement) {
+    /// Returns the sine and cosine of the latitude at the epoch's start, for
+    /// the error model of the same epoch ([`crate::error_model::f_top_t`]).
+    pub fn update(&mut self, inc: &ImuIncrement) -> LatTrig {
         let dt = inc.dt_s;
         let dth = inc.d_theta_b;
         let dv = inc.d_v_b;
@@ -59,34 +63,37 @@ impl Strapdown {
         };
         let s0 = self.state;
         let c_nb0 = s0.c_nb();
+        // sin/cos of the start latitude, carried to the nearby latitudes
+        // below (exact to rounding, crate::lat_trig).
+        let t0 = LatTrig::new(s0.pos.lat_rad);
 
         // --- velocity, eq. (M.1)-(M.4) ---
         // Mid-interval extrapolation of velocity and position, eq. (M.1).
         let v_mid = 1.5 * s0.v_n - 0.5 * self.v_prev_n;
-        let pos_mid = advance(&s0.pos, &v_mid, 0.5 * dt);
-        let w_ie = earth::w_ie_n(pos_mid.lat_rad);
-        let w_en = earth::w_en_n(&pos_mid, &v_mid);
+        let r0 = earth::radii_t(&t0);
+        let (pos_mid, _) = advance_r(&s0.pos, &t0, &r0, &v_mid, 0.5 * dt);
+        let t_mid = t0.at(pos_mid.lat_rad);
+        let w_ie = earth::w_ie_n_t(&t_mid);
+        let w_en = earth::w_en_n_t(&pos_mid, &t_mid, &v_mid);
         let zeta = (w_ie + w_en) * dt;
         // Rotation and sculling compensated specific-force increment, eq. (M.2).
         let dv_f_b = dv + 0.5 * dth.cross(&dv) + (dth_p.cross(&dv) + dv_p.cross(&dth)) / 12.0;
         // n-frame rotation over the interval, eq. (M.3).
         let dv_f_n = (Mat3::identity() - 0.5 * skew(&zeta)) * c_nb0 * dv_f_b;
         // Gravity and Coriolis, eq. (M.4).
-        let dv_gcor = (earth::g_n(&pos_mid) - (2.0 * w_ie + w_en).cross(&v_mid)) * dt;
+        let dv_gcor = (earth::g_n_t(&pos_mid, &t_mid) - (2.0 * w_ie + w_en).cross(&v_mid)) * dt;
         let v1 = s0.v_n + dv_f_n + dv_gcor;
 
         // --- position, eq. (M.5): mean velocity over the interval ---
         let v_avg = 0.5 * (s0.v_n + v1);
-        let pos1 = advance(&s0.pos, &v_avg, dt);
+        let (pos1, mid) = advance_r(&s0.pos, &t0, &r0, &v_avg, dt);
 
         // --- attitude, eq. (M.6)-(M.8) ---
         // n-frame rotation with the updated mid-interval velocity and position, eq. (M.7).
-        let pos_m2 = Geodetic {
-            lat_rad: 0.5 * (s0.pos.lat_rad + pos1.lat_rad),
-            lon_rad: 0.5 * (s0.pos.lon_rad + pos1.lon_rad),
-            h_m: 0.5 * (s0.pos.h_m + pos1.h_m),
-        };
-        let zeta2 = (earth::w_ie_n(pos_m2.lat_rad) + earth::w_en_n(&pos_m2, &v_avg)) * dt;
+        // The mid-point of the interval is the one `advance_r` used (the
+        // same latitude and height arithmetic), so its trig and radii are reused.
+        let zeta2 =
+            (earth::w_ie_n_t(&mid.t) + earth::w_en_n_r(&mid.r, mid.h_m, &mid.t, &v_avg)) * dt;
         let q1 = attitude_step(&s0.q_nb, &dth, &dth_p, &zeta2);
 
         self.v_prev_n = s0.v_n;
@@ -97,6 +104,7 @@ impl Strapdown {
             v_n: v1,
             pos: pos1,
         };
+        t0
     }
 }
 
@@ -110,8 +118,7 @@ pub fn attitude_step(
     zeta: &Vec3,
 ) -> UnitQuaternion<f64> {
     let phi_b = dth + dth_prev.cross(dth) / 12.0;
-    let mut q =
-        UnitQuaternion::from_scaled_axis(-zeta) * q_nb * UnitQuaternion::from_scaled_axis(phi_b);
+    let mut q = quat_exp(&-zeta) * q_nb * quat_exp(&phi_b);
     q.renormalize();
     q
 }
@@ -119,18 +126,53 @@ pub fn attitude_step(
 /// Advance a position by a constant velocity over `dt` with the radii at the
 /// mid-point (second-order accurate), eq. (M.5).
 pub fn advance(pos: &Geodetic, v_n: &Vec3, dt: f64) -> Geodetic {
+    advance_t(pos, &LatTrig::new(pos.lat_rad), v_n, dt)
+}
+
+/// The mid-point of an [`advance_r`] step: latitude trig, radii, height.
+#[derive(Debug, Clone, Copy)]
+pub struct MidPoint {
+    /// Trig of the mid latitude `(lat0 + lat1) / 2`.
+    pub t: LatTrig,
+    /// Radii there.
+    pub r: earth::Radii,
+    /// Mid height `(h0 + h1) / 2`, m.
+    pub h_m: f64,
+}
+
+/// [`advance`] with `t` the [`LatTrig`] of `pos.lat_rad`.
+pub fn advance_t(pos: &Geodetic, t: &LatTrig, v_n: &Vec3, dt: f64) -> Geodetic {
+    advance_r(pos, t, &earth::radii_t(t), v_n, dt).0
+}
+
+/// [`advance`] with `t` and `r0` the [`LatTrig`] and radii of `pos.lat_rad`;
+/// also returns the step's mid-point.
+pub fn advance_r(
+    pos: &Geodetic,
+    t: &LatTrig,
+    r0: &earth::Radii,
+    v_n: &Vec3,
+    dt: f64,
+) -> (Geodetic, MidPoint) {
     let h1 = pos.h_m + v_n[2] * dt;
     let h_mid = 0.5 * (pos.h_m + h1);
-    let r0 = earth::radii(pos.lat_rad);
     let lat_mid = pos.lat_rad + 0.5 * v_n[1] * dt / (r0.rm + h_mid);
-    let r = earth::radii(lat_mid);
+    let r = earth::radii_t(&t.at(lat_mid));
     let lat1 = pos.lat_rad + v_n[1] * dt / (r.rm + h_mid);
     let lat_m = 0.5 * (pos.lat_rad + lat1);
-    let rn = earth::radii(lat_m).rn;
-    let lon1 = pos.lon_rad + v_n[0] * dt / ((rn + h_mid) * lat_m.cos());
-    Geodetic {
-        lat_rad: lat1,
-        lon_rad: lon1,
-        h_m: h1,
-    }
+    let t_m = t.at(lat_m);
+    let r_m = earth::radii_t(&t_m);
+    let lon1 = pos.lon_rad + v_n[0] * dt / ((r_m.rn + h_mid) * t_m.cos);
+    (
+        Geodetic {
+            lat_rad: lat1,
+            lon_rad: lon1,
+            h_m: h1,
+        },
+        MidPoint {
+            t: t_m,
+            r: r_m,
+            h_m: h_mid,
+        },
+    )
 }

@@ -14,9 +14,10 @@ use crate::error_model;
 use crate::idx;
 use crate::ins::{check_imu, Ins, InsConfig, Phase};
 use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvFilterConfig, LdvOutcome, XVec};
-use crate::ldv_meas::{measure, r_n, MeasInput};
+use crate::ldv_meas::{measure_with, misalignment, r_n, MeasInput};
 use crate::mech::Strapdown;
 use crate::rotation::{euler_from_c_nb, Euler};
+use crate::small_rotation::slerp;
 use crate::stationary::{StationaryConfig, StationaryDetector};
 use crate::types::{ImuIncrement, NavState, Vec3};
 
@@ -88,6 +89,7 @@ pub struct NavigatorState {
 
 const QUEUE: usize = 8;
 
+#[derive(Clone)]
 struct Aided {
     sd: Strapdown,
     filt: LdvFilter,
@@ -103,7 +105,8 @@ struct Aided {
     velocity: CompensatedVelocity,
 }
 
-/// The navigator.
+/// The navigator (`Clone`: a snapshot to replay from).
+#[derive(Clone)]
 pub struct Navigator {
     cfg: NavigatorConfig,
     ins: Ins,
@@ -205,10 +208,10 @@ impl Navigator {
         let inc = align::correct(s, &a.bias_g_b, &a.bias_a_b);
         a.prev = *a.sd.state();
         a.v_prev_n = a.prev.v_n;
-        a.sd.update(&inc);
+        let t0 = a.sd.update(&inc);
         let s0 = a.prev;
         let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
-        let f = error_model::f_top(&s0.c_nb(), &s0.v_n, &s0.pos, &f_n);
+        let f = error_model::f_top_t(&s0.c_nb(), &s0.v_n, &s0.pos, &t0, &f_n);
         let g = error_model::transition(&f, inc.dt_s);
         a.filt.propagate(&g, inc.dt_s);
         a.dt_s = inc.dt_s;
@@ -285,7 +288,7 @@ impl Navigator {
         let alpha = ((l.t_s - a.prev.t_s) / span).clamp(0.0, 1.0);
         // (L.15) interpolation to the LDV time.
         let v_n = a.prev.v_n + alpha * (cur.v_n - a.prev.v_n);
-        let q = a.prev.q_nb.slerp(&cur.q_nb, alpha);
+        let q = slerp(&a.prev.q_nb, &cur.q_nb, alpha);
         let c_nb = q.to_rotation_matrix().into_inner();
         let t_mid = cur.t_s - 0.5 * a.dt_s;
         let w_ib_b = a.w_cur_b + (a.w_cur_b - a.w_prev_b) * ((l.t_s - t_mid) / a.dt_s);
@@ -297,14 +300,10 @@ impl Navigator {
         // an update), with the calibration before this reading's update.
         // Forward acceleration of the car over the last IMU interval (m axes).
         let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
-        let c_nm = c_nb
-            * crate::ldv_meas::misalignment(
-                a.filt.cal.phi_x,
-                a.filt.cal.phi_z,
-                cfg.meas.exact_rotation,
-            )[0];
+        let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, cfg.meas.exact_rotation);
+        let c_nm = c_nb * mis[0];
         let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
-        let m = measure(
+        let m = measure_with(
             &MeasInput {
                 c_nb,
                 v_n,
@@ -315,6 +314,7 @@ impl Navigator {
             },
             &a.filt.cal,
             &cfg.meas,
+            &mis,
         );
         let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps)
             / (1.0 + a.filt.cal.dk);

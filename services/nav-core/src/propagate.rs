@@ -51,9 +51,17 @@ impl Default for PropWork {
 /// `P <- Phi P Phi^T + Qd` over one epoch, eq. (L.11''): `g` the top rows of
 /// `Phi - I`, `qc_diag` the diagonal of `Qc` (F.7), `dt` the epoch's
 /// interval. P is symmetric on entry and exactly symmetric on return (upper
-/// triangle computed, mirrored).
-pub fn propagate(p: &mut PMat, g: &Gdyn, qc_diag: &SVector<f64, S>, dt: f64, w: &mut PropWork) {
-    apply(p, g, 0.5 * dt, None, dt, qc_diag, w);
+/// triangle computed, mirrored). Only the leading `n >= 15` states are in
+/// use: P's rows and columns beyond them are zero and stay zero.
+pub fn propagate(
+    p: &mut PMat,
+    g: &Gdyn,
+    qc_diag: &SVector<f64, S>,
+    dt: f64,
+    n: usize,
+    w: &mut PropWork,
+) {
+    apply_n(p, g, 0.5 * dt, None, dt, qc_diag, n, w);
 }
 
 /// Two epochs at once, eq. (L.11p): the same P as [`propagate`] over `g1`,
@@ -70,6 +78,7 @@ pub fn propagate_pair(
     (g1, dt1): (&Gdyn, f64),
     (g2, dt2): (&Gdyn, f64),
     qc_diag: &SVector<f64, S>,
+    n: usize,
     w: &mut PropWork,
 ) {
     // G12 = G1 + G2 + G2[:, 0..9] G1 (B = G1: rows stride 1, columns stride D).
@@ -87,13 +96,14 @@ pub fn propagate_pair(
         g12.as_mut_slice(),
         D,
     );
-    apply(
+    apply_n(
         p,
         &g12,
         0.5 * dt1,
         Some((g2, 0.5 * (dt1 + dt2))),
         dt1 + dt2,
         qc_diag,
+        n,
         w,
     );
 }
@@ -101,7 +111,29 @@ pub fn propagate_pair(
 /// `P <- P + Y + Y^T + Y[:, 0..15] G^T + q_dt Qc`, `Y = G P[0..15, :] + c_y G Qc`:
 /// the kernel of (L.11'') and (L.11p); for a pair, `extra = (G2, c2)` adds
 /// `c2 (G2 Qc + Qc G2^T + G2 Qc G2^T)`.
-fn apply(
+/// [`apply`] for `n` leading states in use: the paper's 23 (the optional
+/// states off) or all `N`, each compiled with its bound known.
+#[allow(clippy::too_many_arguments)]
+fn apply_n(
+    p: &mut PMat,
+    g: &Gdyn,
+    c_y: f64,
+    extra: Option<(&Gdyn, f64)>,
+    q_dt: f64,
+    qc_diag: &SVector<f64, S>,
+    n: usize,
+    w: &mut PropWork,
+) {
+    if n == idx::SLIP {
+        apply::<{ idx::SLIP }>(p, g, c_y, extra, q_dt, qc_diag, w);
+    } else {
+        assert_eq!(n, N, "leading states: {} or {N}", idx::SLIP);
+        apply::<N>(p, g, c_y, extra, q_dt, qc_diag, w);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn apply<const NA: usize>(
     p: &mut PMat,
     g: &Gdyn,
     c_y: f64,
@@ -110,11 +142,12 @@ fn apply(
     qc_diag: &SVector<f64, S>,
     w: &mut PropWork,
 ) {
-    // Y = G P[0..15, :] (B = P: rows stride 1, columns stride N).
+    let n = NA;
+    // Y = G P[0..15, 0..n] (B = P: rows stride 1, columns stride N).
     gemm_into(
         D,
         S,
-        N,
+        n,
         1.0,
         g.as_slice(),
         D,
@@ -176,7 +209,7 @@ fn apply(
     }
     // Columns N_DYN..N: rows 0..N_DYN gain Y (contiguous in both), then
     // mirrored into row j, columns 0..N_DYN (strided).
-    for j in D..N {
+    for j in D..n {
         let (col, yc) = (&mut ps[j * N..j * N + D], &ys[j * D..j * D + D]);
         for (x, y) in col.iter_mut().zip(yc) {
             *x += y;

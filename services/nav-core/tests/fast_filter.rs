@@ -113,3 +113,45 @@ fn rank3_joseph_update_matches_dense_joseph() {
     }
     println!("200 updates: worst relative difference of P {worst:.1e}");
 }
+
+#[test]
+fn switched_off_states_are_skipped_without_changing_anything() {
+    // The optional slip and pitch states off: P's last rows and columns are
+    // zero. Working on the leading 23 states only gives the same matrices.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let lead = idx::SLIP;
+    for _ in 0..50 {
+        let a = SMatrix::<f64, { idx::N }, { idx::N }>::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+        let mut p0 = a * a.transpose() * 1e-3;
+        for i in lead..idx::N {
+            for j in 0..idx::N {
+                p0[(i, j)] = 0.0;
+                p0[(j, i)] = 0.0;
+            }
+        }
+        let mut h = SMatrix::<f64, 3, { idx::N }>::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+        h.columns_mut(lead, idx::N - lead).fill(0.0);
+        let r = SMatrix::<f64, 3, 3>::identity() * 1e-4;
+        let z = nalgebra::Vector3::new(1e-3, -2e-3, 5e-4);
+        let (mut full, mut part) = (Kf::new(p0), Kf::new(p0));
+        let Gated::Updated(f) = full.update_gated(&z, &h, &r, f64::INFINITY) else {
+            panic!("not updated")
+        };
+        let Gated::Updated(g) =
+            part.update_gated_leading::<3, { idx::SLIP }>(&z, &h, &r, f64::INFINITY)
+        else {
+            panic!("not updated")
+        };
+        assert_eq!(full.p, part.p);
+        assert_eq!(f.dx, g.dx);
+        // Propagation over the leading states only.
+        let g_dyn = error_model::Gdyn::from_fn(|_, _| rng.gen_range(-0.05..0.05));
+        let qc = error_model::q_continuous(&ImuNoise::navigation_grade()).diagonal();
+        let mut w = nav_core::propagate::PropWork::default();
+        let (mut pf, mut pp) = (full.p, full.p);
+        nav_core::propagate::propagate(&mut pf, &g_dyn, &qc, 0.005, idx::N, &mut w);
+        nav_core::propagate::propagate(&mut pp, &g_dyn, &qc, 0.005, lead, &mut w);
+        assert_eq!(pf, pp);
+        assert!(pp.rows(lead, idx::N - lead).iter().all(|&x| x == 0.0));
+    }
+}

@@ -4,9 +4,22 @@ use crate::profile::{Profile, ProfileBuilder};
 /// The paper-like 40-minute drive: 15 min static, then 25 min of turns both
 /// ways, three U-turns, S-bends and hills of 2-5 deg, ~17 km, ending at rest.
 pub fn paper_drive(yaw0_deg: f64) -> Profile {
-    ProfileBuilder::new(yaw0_deg.to_radians())
-        .stand(900.0)
-        .accelerate(20.0, 12.0)
+    paper_moves(ProfileBuilder::new(yaw0_deg.to_radians()).stand(900.0)).build()
+}
+
+/// A one-hour drive (the performance benchmark's): 5 min static, the paper
+/// drive's 25 minutes of manoeuvres twice, then standing to the hour.
+pub fn hour_drive(yaw0_deg: f64) -> Profile {
+    let b = paper_moves(paper_moves(
+        ProfileBuilder::new(yaw0_deg.to_radians()).stand(300.0),
+    ));
+    let rest = 3600.0 - b.duration_s();
+    b.stand(rest.max(1.0)).build()
+}
+
+/// The manoeuvres of [`paper_drive`] after its static start, ending at rest.
+fn paper_moves(b: ProfileBuilder) -> ProfileBuilder {
+    b.accelerate(20.0, 12.0)
         .cruise(60.0)
         .turn(15.0, 90.0)
         .cruise(40.0)
@@ -54,7 +67,6 @@ pub fn paper_drive(yaw0_deg: f64) -> Profile {
         .cruise(60.0)
         .accelerate(30.0, -16.0)
         .stand(25.0)
-        .build()
 }
 
 /// A shorter drive for quick tests: `static_s` static, then two turns, a
