@@ -1,5 +1,6 @@
-//! Mechanisation cost per IMU epoch (strapdown only, and strapdown plus the
-//! 15-state covariance propagation), on increments from the simulator.
+//! Cost per IMU epoch on increments from the simulator: strapdown only,
+//! strapdown plus the dense 15-state covariance propagation, the whole
+//! navigator on a short drive, and the navigation phase of the one-hour drive.
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use nav_core::mech::Strapdown;
 use nav_core::{error_model, NavState};
@@ -70,6 +71,56 @@ fn bench(c: &mut Criterion) {
                 let _ = nav.push_imu(black_box(s));
                 while j < ldv60.len() && ldv60[j].t_s <= s.t_s {
                     let _ = nav.push_ldv(&ldv60[j]);
+                    j += 1;
+                }
+            }
+            black_box(nav.state().cal.dk)
+        })
+    });
+    g.finish();
+
+    // The performance target: the navigation phase alone (SINS, 23-state
+    // propagation, LDV/NHC update at 100 Hz, feedback) of the one-hour drive,
+    // replayed from a clone of the aligned navigator (as the
+    // `filter_throughput` example does).
+    let rec_h = simulate(&drives::hour_drive(30.0), &SimConfig::paper(1));
+    let ldv_h: Vec<nav_core::navigator::LdvSample> = rec_h
+        .ldv
+        .iter()
+        .map(|l| nav_core::navigator::LdvSample {
+            t_s: l.t_s,
+            speed_mps: l.speed_mps,
+        })
+        .collect();
+    let mut ins = nav_core::InsConfig::new(rec_h.config.start);
+    ins.static_s = 300.0;
+    ins.coarse_s = 20.0;
+    let mut aligned = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
+        ins,
+        ldv: Default::default(),
+    })
+    .unwrap();
+    let (mut k0, mut j0) = (0, 0);
+    while aligned.phase() != nav_core::Phase::Navigating {
+        let s = &rec_h.imu[k0];
+        let _ = aligned.push_imu(s);
+        while j0 < ldv_h.len() && ldv_h[j0].t_s <= s.t_s {
+            let _ = aligned.push_ldv(&ldv_h[j0]);
+            j0 += 1;
+        }
+        k0 += 1;
+    }
+    let mut g = c.benchmark_group("hour_drive");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements((rec_h.imu.len() - k0) as u64));
+    g.bench_function("navigation_phase", |b| {
+        b.iter(|| {
+            let mut nav = aligned.clone();
+            let mut j = j0;
+            for s in &rec_h.imu[k0..] {
+                let _ = nav.push_imu(black_box(s));
+                while j < ldv_h.len() && ldv_h[j].t_s <= s.t_s {
+                    let _ = nav.push_ldv(&ldv_h[j]);
                     j += 1;
                 }
             }

@@ -1,7 +1,7 @@
 //! The 15-state SINS error model in ENU, phi-angle form (PSINS layout):
 //! states `[phi, dv, dp, eps, nabla]` (see [`crate::idx`]), continuous F,
 //! noise input, and discretisation. Derivation: `docs/error-model.md` (F.1)-(F.9).
-use crate::earth;
+use crate::earth::{self, Radii};
 use crate::gemm::gemm_acc_sparse_b;
 use crate::idx::{self, at};
 use crate::lat_trig::LatTrig;
@@ -58,12 +58,12 @@ pub struct EarthPartials {
 /// Eq. (F.2)-(F.6). The latitude derivatives of RM and RN are dropped (their
 /// effect is below 1e-3 of the kept terms), as in PSINS.
 pub fn earth_partials(pos: &Geodetic, v_n: &Vec3) -> EarthPartials {
-    earth_partials_t(pos, &LatTrig::new(pos.lat_rad), v_n)
+    let t = LatTrig::new(pos.lat_rad);
+    earth_partials_t(pos, &t, &earth::radii_t(&t), v_n)
 }
 
-/// [`earth_partials`] with `t` the [`LatTrig`] of `pos.lat_rad`.
-pub fn earth_partials_t(pos: &Geodetic, t: &LatTrig, v_n: &Vec3) -> EarthPartials {
-    let r = earth::radii_t(t);
+/// [`earth_partials`] with `t` and `r` the [`LatTrig`] and radii of `pos.lat_rad`.
+pub fn earth_partials_t(pos: &Geodetic, t: &LatTrig, r: &Radii, v_n: &Vec3) -> EarthPartials {
     let rmh = r.rm + pos.h_m;
     let rnh = r.rn + pos.h_m;
     let (sl, cl) = (t.sin, t.cos);
@@ -131,15 +131,22 @@ pub fn f_matrix(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Mat15 {
 /// The top `N_DYN` rows of [`f_matrix`] (PHI, VEL, POS), the only non-zero
 /// ones: the bias rows of eq. (F.1) are zero.
 pub fn f_top(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, f_n: &Vec3) -> Gdyn {
-    f_top_t(c_nb, v_n, pos, &LatTrig::new(pos.lat_rad), f_n)
+    let t = LatTrig::new(pos.lat_rad);
+    f_top_t(c_nb, v_n, pos, (&t, &earth::radii_t(&t)), f_n)
 }
 
-/// [`f_top`] with `t` the [`LatTrig`] of `pos.lat_rad`.
-pub fn f_top_t(c_nb: &Mat3, v_n: &Vec3, pos: &Geodetic, t: &LatTrig, f_n: &Vec3) -> Gdyn {
-    let t = *t;
-    let w_ie = earth::w_ie_n_t(&t);
-    let w_en = earth::w_en_n_t(pos, &t, v_n);
-    let d = earth_partials_t(pos, &t, v_n);
+/// [`f_top`] with the [`LatTrig`] and radii of `pos.lat_rad` (from
+/// [`crate::mech::Strapdown::update`] of the same epoch).
+pub fn f_top_t(
+    c_nb: &Mat3,
+    v_n: &Vec3,
+    pos: &Geodetic,
+    (t, r): (&LatTrig, &Radii),
+    f_n: &Vec3,
+) -> Gdyn {
+    let w_ie = earth::w_ie_n_t(t);
+    let w_en = earth::w_en_n_r(r, pos.h_m, t, v_n);
+    let d = earth_partials_t(pos, t, r, v_n);
     let vx = skew(v_n);
     let mut f = Gdyn::zeros();
     let (p, v, q, g, a) = (

@@ -8,6 +8,7 @@
 use crate::calib::{LdvCalibration, LdvModelKind};
 use crate::idx::{self, at};
 use crate::rotation::{rot_x, rot_z, skew};
+use crate::small_rotation::sin_cos_small;
 use crate::types::{Mat3, Vec3};
 use nalgebra::SMatrix;
 
@@ -68,7 +69,11 @@ pub fn misalignment(phi_x: f64, phi_z: f64, exact: bool) -> [Mat3; 6] {
     let ex = skew(&Vec3::x());
     let ez = skew(&Vec3::z());
     if exact {
-        let (rz, rx) = (rot_z(phi_z), rot_x(phi_x));
+        // Misalignments are small: sine and cosine from their series.
+        let ((sx, cx), (sz, cz)) = (sin_cos_small(phi_x), sin_cos_small(phi_z));
+        let rx = Mat3::new(1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx);
+        let rz = Mat3::new(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);
+        debug_assert!((rx - rot_x(phi_x)).norm() < 1e-15 && (rz - rot_z(phi_z)).norm() < 1e-15);
         let c_mb = rz * rx;
         let d_mb_x = rz * rx * ex;
         let d_mb_z = rz * ez * rx;

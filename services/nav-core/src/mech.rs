@@ -50,9 +50,10 @@ impl Strapdown {
 
     /// Advance by one IMU epoch whose increments have already been corrected
     /// for sensor errors. The caller validates the sample (finite, dt > 0).
-    /// Returns the sine and cosine of the latitude at the epoch's start, for
-    /// the error model of the same epoch ([`crate::error_model::f_top_t`]).
-    pub fn update(&mut self, inc: &ImuIncrement) -> LatTrig {
+    /// Returns the sine and cosine of the latitude at the epoch's start and
+    /// the radii there, for the error model of the same epoch
+    /// ([`crate::error_model::f_top_t`]).
+    pub fn update(&mut self, inc: &ImuIncrement) -> (LatTrig, earth::Radii) {
         let dt = inc.dt_s;
         let dth = inc.d_theta_b;
         let dv = inc.d_v_b;
@@ -104,7 +105,7 @@ impl Strapdown {
             v_n: v1,
             pos: pos1,
         };
-        t0
+        (t0, r0)
     }
 }
 

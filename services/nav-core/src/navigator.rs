@@ -208,10 +208,10 @@ impl Navigator {
         let inc = align::correct(s, &a.bias_g_b, &a.bias_a_b);
         a.prev = *a.sd.state();
         a.v_prev_n = a.prev.v_n;
-        let t0 = a.sd.update(&inc);
+        let (t0, r0) = a.sd.update(&inc);
         let s0 = a.prev;
         let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
-        let f = error_model::f_top_t(&s0.c_nb(), &s0.v_n, &s0.pos, &t0, &f_n);
+        let f = error_model::f_top_t(&s0.c_nb(), &s0.v_n, &s0.pos, (&t0, &r0), &f_n);
         let g = error_model::transition(&f, inc.dt_s);
         a.filt.propagate(&g, inc.dt_s);
         a.dt_s = inc.dt_s;
@@ -294,13 +294,24 @@ impl Navigator {
         let w_ib_b = a.w_cur_b + (a.w_cur_b - a.w_prev_b) * ((l.t_s - t_mid) / a.dt_s);
         let w_ie_n = earth::w_ie_n(cur.pos.lat_rad);
         let w_eb_b = w_ib_b - c_nb.transpose() * w_ie_n;
-        let cfg = a.filt.cfg;
+        // The settings used below (not the whole configuration: it holds a
+        // prior covariance and would be copied per reading).
+        let c = &a.filt.cfg;
+        let (meas, frac, floor, nhc_lat, nhc_up, min_speed, zupt_sigma) = (
+            c.meas,
+            c.ldv_sigma_frac,
+            c.ldv_sigma_floor_mps,
+            c.nhc_sigma_lat_mps,
+            c.nhc_sigma_up_mps,
+            c.min_speed_mps,
+            c.zupt_sigma_mps,
+        );
         a.det.push_speed(l.speed_mps);
         // The compensated velocity of every reading (also those not used in
         // an update), with the calibration before this reading's update.
         // Forward acceleration of the car over the last IMU interval (m axes).
         let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
-        let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, cfg.meas.exact_rotation);
+        let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, meas.exact_rotation);
         let c_nm = c_nb * mis[0];
         let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
         let m = measure_with(
@@ -313,11 +324,10 @@ impl Navigator {
                 accel_fwd_mps2,
             },
             &a.filt.cal,
-            &cfg.meas,
+            &meas,
             &mis,
         );
-        let sig_fwd = (cfg.ldv_sigma_frac * l.speed_mps.abs() + cfg.ldv_sigma_floor_mps)
-            / (1.0 + a.filt.cal.dk);
+        let sig_fwd = (frac * l.speed_mps.abs() + floor) / (1.0 + a.filt.cal.dk);
         a.velocity = CompensatedVelocity {
             t_s: l.t_s,
             speed_g_mps: m.speed_g_mps,
@@ -325,12 +335,12 @@ impl Navigator {
             v_b_n: m.c_nm * m.v_b_m,
             sigma_speed_mps: sig_fwd,
         };
-        let (dx, outcome) = if l.speed_mps.abs() < cfg.min_speed_mps {
+        let (dx, outcome) = if l.speed_mps.abs() < min_speed {
             if a.det.is_stationary() {
                 // The residual motion a stationary verdict allows (|reading|
                 // up to the speed gate) is part of the ZUPT noise.
                 (
-                    a.filt.zupt(&v_n, cfg.zupt_sigma_mps + l.speed_mps.abs()),
+                    a.filt.zupt(&v_n, zupt_sigma + l.speed_mps.abs()),
                     LdvOutcome::Zupt,
                 )
             } else {
@@ -338,12 +348,7 @@ impl Navigator {
                 (None, LdvOutcome::Slow)
             }
         } else {
-            let r = r_n(
-                &m.c_nm,
-                cfg.nhc_sigma_lat_mps,
-                sig_fwd,
-                cfg.nhc_sigma_up_mps,
-            );
+            let r = r_n(&m.c_nm, nhc_lat, sig_fwd, nhc_up);
             let (dx, out) = a.filt.update(&m.z, &m.h, &r);
             if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
                 a.last_nis = nis;

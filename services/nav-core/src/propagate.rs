@@ -30,9 +30,9 @@ pub type PMat = SMatrix<f64, N, N>;
 /// neither allocates nor zeroes (every element is overwritten before it is read).
 #[derive(Debug, Clone)]
 pub struct PropWork {
-    /// `Y` of eq. (L.11'') and (L.11p).
-    y: SMatrix<f64, D, N>,
-    /// `Y[:, 0..15] G^T` (plus a pair's `c2 G2 Qc G2^T`).
+    /// `Y^T` of eq. (L.11'') and (L.11p) (leading rows in use).
+    yt: SMatrix<f64, N, D>,
+    /// `(Y[:, 0..15] G^T)^T` (plus a pair's `c2 G2 Qc G2^T`).
     ygt: SMatrix<f64, D, D>,
     /// A pair's `c2 G2 Qc`.
     t: Gdyn,
@@ -41,7 +41,7 @@ pub struct PropWork {
 impl Default for PropWork {
     fn default() -> Self {
         Self {
-            y: SMatrix::zeros(),
+            yt: SMatrix::zeros(),
             ygt: SMatrix::zeros(),
             t: Gdyn::zeros(),
         }
@@ -143,62 +143,67 @@ fn apply<const NA: usize>(
     w: &mut PropWork,
 ) {
     let n = NA;
-    // Y = G P[0..15, 0..n] (B = P: rows stride 1, columns stride N).
+    // Y is kept transposed, `Yt = Y^T` (n x 9): its columns run down n rows,
+    // longer vectors than Y's 9.
+    // Yt = P[0..n, 0..15] G^T (P symmetric; B = G^T: B[(k, j)] = G[(j, k)]).
+    gemm_into(
+        n,
+        S,
+        D,
+        1.0,
+        p.as_slice(),
+        N,
+        g.as_slice(),
+        D,
+        1,
+        w.yt.as_mut_slice(),
+        N,
+    );
+    // Y[:, 0..15] += c_y G Qc: Yt[k, i] += c_y qc_k G[i, k].
+    add_scaled_rows(w.yt.as_mut_slice(), g, qc_diag, c_y);
+    // (Y[:, 0..15] G^T)^T = G Yt[0..15, :] (B = Yt: rows stride 1, columns stride N).
     gemm_into(
         D,
         S,
-        n,
+        D,
         1.0,
         g.as_slice(),
         D,
-        p.as_slice(),
+        w.yt.as_slice(),
         1,
         N,
-        w.y.as_mut_slice(),
-        D,
-    );
-    // Y[:, 0..15] += c_y G Qc.
-    for_scaled_columns(g, qc_diag, c_y, w.y.as_mut_slice(), |y, x| *y += x);
-    // Y[:, 0..15] G^T (B = G^T: B[(k, j)] = G[(j, k)]).
-    gemm_into(
-        D,
-        S,
-        D,
-        1.0,
-        w.y.as_slice(),
-        D,
-        g.as_slice(),
-        D,
-        1,
         w.ygt.as_mut_slice(),
         D,
     );
     if let Some((g2, c2)) = extra {
-        // T = c2 G2 Qc; Y G^T += T G2^T; Y += T.
+        // T = c2 G2 Qc; (Y G^T)^T += G2 T^T (B = T^T: B[(k, i)] = T[i, k]); Y += T.
         for_scaled_columns(g2, qc_diag, c2, w.t.as_mut_slice(), |t, x| *t = x);
         gemm_acc(
             D,
             S,
             D,
             1.0,
-            w.t.as_slice(),
-            D,
             g2.as_slice(),
+            D,
+            w.t.as_slice(),
             D,
             1,
             w.ygt.as_mut_slice(),
             D,
         );
-        for (y, t) in w.y.as_mut_slice().iter_mut().zip(w.t.as_slice()) {
-            *y += t;
+        let (yt, t) = (w.yt.as_mut_slice(), w.t.as_slice());
+        for i in 0..D {
+            for k in 0..S {
+                yt[k + i * N] += t[i + k * D];
+            }
         }
     }
-    let (ps, ys, yg) = (p.as_mut_slice(), w.y.as_slice(), w.ygt.as_slice());
+    let (ps, yt, gy) = (p.as_mut_slice(), w.yt.as_slice(), w.ygt.as_slice());
     // Top-left N_DYN block: P + Y + Y^T + Y G^T + Qc q_dt, upper triangle
-    // computed and mirrored.
+    // computed and mirrored (Y[i, j] = Yt[j, i]; (Y G^T)[i, j] = gy[j, i]).
     for j in 0..D {
         for i in 0..=j {
-            let mut d = (ys[i + j * D] + ys[j + i * D]) + yg[i + j * D];
+            let mut d = (yt[j + i * N] + yt[i + j * N]) + gy[j + i * D];
             if i == j {
                 d += qc_diag[i] * q_dt;
             }
@@ -207,20 +212,31 @@ fn apply<const NA: usize>(
             ps[j + i * N] = v;
         }
     }
-    // Columns N_DYN..N: rows 0..N_DYN gain Y (contiguous in both), then
-    // mirrored into row j, columns 0..N_DYN (strided).
-    for j in D..n {
-        let (col, yc) = (&mut ps[j * N..j * N + D], &ys[j * D..j * D + D]);
+    // Rows N_DYN..n of the first N_DYN columns gain Y^T (contiguous in
+    // both), then mirrored into the first N_DYN rows (strided).
+    for i in 0..D {
+        let (col, yc) = (&mut ps[i * N + D..i * N + n], &yt[i * N + D..i * N + n]);
         for (x, y) in col.iter_mut().zip(yc) {
             *x += y;
         }
-        for i in 0..D {
-            ps[j + i * N] = ps[i + j * N];
+        for j in D..n {
+            ps[i + j * N] = ps[j + i * N];
         }
     }
     // Bias diagonal: Qc q_dt (Y does not reach the bias-bias block).
     for j in D..S {
         ps[j + j * N] += qc_diag[j] * q_dt;
+    }
+}
+
+/// `Yt[k, i] += c qc_k G[i, k]` over the first 15 rows of the transposed
+/// `Y` (leading dimension N).
+fn add_scaled_rows(yt: &mut [f64], g: &Gdyn, qc_diag: &SVector<f64, S>, c: f64) {
+    let gs = g.as_slice();
+    for (i, col) in yt.chunks_exact_mut(N).take(D).enumerate() {
+        for (k, y) in col[..S].iter_mut().enumerate() {
+            *y += gs[i + k * D] * (c * qc_diag[k]);
+        }
     }
 }
 

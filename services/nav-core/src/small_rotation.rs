@@ -26,6 +26,20 @@ pub fn quat_exp(r: &Vec3) -> UnitQuaternion<f64> {
     UnitQuaternion::new_unchecked(Quaternion::new(w, s * r[0], s * r[1], s * r[2]))
 }
 
+/// `(sin a, cos a)`; up to [`SERIES_MAX_RAD`] (a mounting misalignment)
+/// from their series (first dropped terms below 3e-21), else libm.
+#[inline]
+pub fn sin_cos_small(a: f64) -> (f64, f64) {
+    if a.abs() > SERIES_MAX_RAD {
+        return a.sin_cos();
+    }
+    let a2 = a * a;
+    (
+        a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0))),
+        1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0)),
+    )
+}
+
 /// Spherical interpolation `q0 (q0^-1 q1)^alpha` along the shorter arc.
 /// For the rotation between two IMU epochs (up to [`SERIES_MAX_RAD`]) the
 /// logarithm comes from the series of `asin(x)/x` and the power from
@@ -90,6 +104,15 @@ mod tests {
             prop_assert!((s.norm() - 1.0).abs() <= 4.0 * f64::EPSILON);
             prop_assert!(close(&slerp(&q0, &q1, 0.0), &q0, 4.0 * f64::EPSILON));
             prop_assert!(close(&slerp(&q0, &q1, 1.0), &q1, 8.0 * f64::EPSILON));
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn small_sin_cos_equals_libm(a in -2e-2f64..2e-2) {
+            let (s, c) = sin_cos_small(a);
+            prop_assert!((s - a.sin()).abs() <= 2.0 * f64::EPSILON * a.abs().max(1e-300));
+            prop_assert!((c - a.cos()).abs() <= 2.0 * f64::EPSILON);
         }
     }
 
