@@ -136,16 +136,19 @@ pub fn run(a: &Args) -> Result<()> {
             row[1 + i] = conv(i, e[i]);
             row[9 + i] = conv(i, s[i]);
         }
-        let mut line = String::with_capacity(256);
-        for x in row {
-            line.push_str(&format!("{x:.9e},"));
-        }
-        line.push_str(&format!(
-            "{:.9e},{:.9e}",
-            st.cal.slip.to_degrees(),
-            st.slip_sigma.to_degrees()
-        ));
-        if let Err(e) = writeln!(hist, "{line}") {
+        // Straight into the buffered file (no per-value String).
+        let res = row
+            .iter()
+            .try_for_each(|x| write!(hist, "{x:.9e},"))
+            .and_then(|()| {
+                writeln!(
+                    hist,
+                    "{:.9e},{:.9e}",
+                    st.cal.slip.to_degrees(),
+                    st.slip_sigma.to_degrees()
+                )
+            });
+        if let Err(e) = res {
             io_err.get_or_insert(e);
         }
         if series.last().is_none_or(|r| l.t_s - r[0] >= 0.1) {

@@ -15,6 +15,8 @@ pub enum DriveName {
     Short,
     /// Control: 15 min static, then straight at constant speed for 10 min.
     Straight,
+    /// One hour: 5 min static, the paper drive's manoeuvres twice, standing to the hour.
+    Hour,
 }
 
 impl DriveName {
@@ -24,6 +26,7 @@ impl DriveName {
             Self::Paper => (drives::paper_drive(30.0), 900.0),
             Self::Short => (drives::short_drive(60.0, 30.0), 60.0),
             Self::Straight => (drives::straight_drive(900.0, 600.0, 30.0), 900.0),
+            Self::Hour => (drives::hour_drive(30.0), 300.0),
         }
     }
 }
