@@ -3,11 +3,11 @@
 //! once per epoch, then the angle-addition formulas with series for the
 //! small differences, exact to double rounding (tested), so results change
 //! only in the last bits.
+use crate::small_rotation::sinc_cos_series;
 
-/// Below this `|d|` (rad) the series of `sin d`, `cos d` are used: their
-/// first dropped terms, `d^9 / 9!` and `d^8 / 8!`, are below 3e-21 (a
-/// hundred-thousandth of the rounding unit).
-pub(crate) const SERIES_MAX_RAD: f64 = 1e-2;
+/// Below this `|d|` (rad) the series of `sin d`, `cos d` are used
+/// ([`sinc_cos_series`]: first dropped terms below 1e-20).
+const SERIES_MAX_RAD: f64 = 1e-2;
 
 /// `sin` and `cos` of a latitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,9 +36,8 @@ impl LatTrig {
         if d.abs() > SERIES_MAX_RAD {
             return Self::new(lat_rad);
         }
-        let d2 = d * d;
-        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+        let (sinc, cd) = sinc_cos_series(d * d);
+        let sd = d * sinc;
         Self {
             lat_rad,
             sin: self.sin * cd + self.cos * sd,

@@ -9,6 +9,26 @@ use nalgebra::{Quaternion, UnitQuaternion};
 /// are below 1e-20 (a ten-thousandth of the rounding unit).
 const SERIES_MAX_RAD: f64 = 1e-2;
 
+/// `(sin(a)/a, cos(a))` from their series in `a2 = a^2`, by multiplications
+/// only (the reciprocals are constants), to the `a^8` terms: for
+/// `|a| <= SERIES_MAX_RAD` the first dropped terms are below 1e-20.
+#[inline]
+pub(crate) fn sinc_cos_series(a2: f64) -> (f64, f64) {
+    const R: [f64; 8] = [
+        1.0 / 6.0,
+        1.0 / 20.0,
+        1.0 / 42.0,
+        1.0 / 72.0,
+        1.0 / 2.0,
+        1.0 / 12.0,
+        1.0 / 30.0,
+        1.0 / 56.0,
+    ];
+    let sinc = 1.0 - a2 * R[0] * (1.0 - a2 * R[1] * (1.0 - a2 * R[2] * (1.0 - a2 * R[3])));
+    let cos = 1.0 - a2 * R[4] * (1.0 - a2 * R[5] * (1.0 - a2 * R[6] * (1.0 - a2 * R[7])));
+    (sinc, cos)
+}
+
 /// `exp` of a rotation vector as a unit quaternion, `[cos(t/2), sin(t/2) r/t]`
 /// with `t = |r|`; up to [`SERIES_MAX_RAD`] from the series in `x = t^2/4`,
 /// without sqrt or trigonometry.
@@ -18,11 +38,9 @@ pub fn quat_exp(r: &Vec3) -> UnitQuaternion<f64> {
     if t2 > SERIES_MAX_RAD * SERIES_MAX_RAD {
         return UnitQuaternion::from_scaled_axis(*r);
     }
-    let x = 0.25 * t2;
-    // cos(t/2) = 1 - x/2 + x^2/24 - x^3/720 + x^4/40320,
-    // sin(t/2)/t = (1 - x/6 + x^2/120 - x^3/5040 + x^4/362880) / 2.
-    let w = 1.0 - x / 2.0 * (1.0 - x / 12.0 * (1.0 - x / 30.0 * (1.0 - x / 56.0)));
-    let s = 0.5 * (1.0 - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0))));
+    // Half angle u = t/2, u^2 = t^2/4: w = cos(u), sin(u)/t = sinc(u)/2.
+    let (sinc, w) = sinc_cos_series(0.25 * t2);
+    let s = 0.5 * sinc;
     UnitQuaternion::new_unchecked(Quaternion::new(w, s * r[0], s * r[1], s * r[2]))
 }
 
@@ -33,11 +51,8 @@ pub fn sin_cos_small(a: f64) -> (f64, f64) {
     if a.abs() > SERIES_MAX_RAD {
         return a.sin_cos();
     }
-    let a2 = a * a;
-    (
-        a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0))),
-        1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0)),
-    )
+    let (sinc, cos) = sinc_cos_series(a * a);
+    (a * sinc, cos)
 }
 
 /// Spherical interpolation `q0 (q0^-1 q1)^alpha` along the shorter arc.
@@ -62,9 +77,8 @@ pub fn slerp(
         return q0.slerp(q1, alpha);
     }
     // theta / |v| = 2 asin(x)/x, x = |v|: 2 (1 + x^2/6 + 3x^4/40 + 5x^6/112 + 35x^8/1152).
-    let f = 2.0
-        * (1.0
-            + s2 / 6.0 * (1.0 + 0.45 * s2 * (1.0 + s2 * 25.0 / 42.0 * (1.0 + s2 * 49.0 / 72.0))));
+    const C: [f64; 4] = [1.0 / 6.0, 9.0 / 20.0, 25.0 / 42.0, 49.0 / 72.0];
+    let f = 2.0 * (1.0 + s2 * C[0] * (1.0 + s2 * C[1] * (1.0 + s2 * C[2] * (1.0 + s2 * C[3]))));
     q0 * quat_exp(&(v * (alpha * f)))
 }
 
