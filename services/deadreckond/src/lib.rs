@@ -18,6 +18,12 @@ use nav_core::{Geodetic, ImuIncrement, NavState, Vec3};
 
 /// Samples of recent IMU device times kept to place fusiond's epochs.
 const RING: usize = 512;
+/// Velocity messages that may wait for their place among the IMU epochs.
+const PENDING: usize = 16;
+/// A velocity message further ahead of the latest IMU epoch than this, µs,
+/// is not waiting for IMU epochs still to come (the time bases disagree,
+/// e.g. after a fusiond restart): it takes effect at once.
+const MAX_AHEAD_US: u64 = 100_000;
 
 /// The dead-reckoning service logic.
 pub struct DrService {
@@ -28,6 +34,12 @@ pub struct DrService {
     /// nav time - IMU device time, µs (from the initialising nav message).
     offset_us: Option<i64>,
     last_velocity_t_us: Option<u64>,
+    /// Velocity messages received, not yet applied (oldest first).
+    pending: [Option<VelocityMsg>; PENDING],
+    /// Nav time of the last IMU epoch integrated, µs.
+    last_imu_t_nav_us: Option<u64>,
+    /// An aligned nav message whose IMU epoch has not been seen yet.
+    pending_nav: Option<NavStateMsg>,
     /// Velocity messages not used (outliers, invalid).
     pub skipped: u64,
 }
@@ -42,6 +54,9 @@ impl DrService {
             ring: [(u64::MAX, 0); RING],
             offset_us: None,
             last_velocity_t_us: None,
+            pending: [None; PENDING],
+            last_imu_t_nav_us: None,
+            pending_nav: None,
             skipped: 0,
         }
     }
@@ -72,14 +87,18 @@ impl DrService {
         }
     }
 
-    /// fusiond's navigation state: the first aligned one starts the dead reckoning.
+    /// fusiond's navigation state: the first aligned one starts the dead
+    /// reckoning, at its IMU epoch; if that epoch has not been seen yet it
+    /// waits for it ([`DrService::push_imu`]).
     pub fn push_nav(&mut self, n: &NavStateMsg) {
         if self.dr.is_some() || n.flags & nav_flags::ALIGNED == 0 {
             return;
         }
         let Some(&(_, dev)) = self.ring.iter().find(|(s, _)| *s == n.source_seq) else {
-            return; // its IMU sample not seen yet: wait for the next one
+            self.pending_nav = Some(*n);
+            return;
         };
+        self.pending_nav = None;
         self.offset_us = Some(n.t_nav_us as i64 - dev as i64);
         let e = Euler {
             roll: n.euler_rad[0],
@@ -106,8 +125,56 @@ impl DrService {
         tracing::info!("dead reckoning started at nav time {} us", n.t_nav_us);
     }
 
-    /// A compensated-velocity message.
+    /// A compensated-velocity message. It takes effect in time order among
+    /// the IMU epochs, as in the offline dead reckoning (`ldvnav deadreckon`):
+    /// a reading at `t_l` is applied after the first IMU epoch `t_k >= t_l`.
+    /// One that already qualifies is applied now; others wait (the process
+    /// drains its queues in batches, so a reading can arrive before the IMU
+    /// epochs that precede it).
     pub fn push_velocity(&mut self, v: &VelocityMsg) {
+        let far_ahead = self
+            .last_imu_t_nav_us
+            .is_some_and(|t| v.t_nav_us > t.saturating_add(MAX_AHEAD_US));
+        if self.dr.is_none() || far_ahead {
+            self.apply_velocity(v);
+            return;
+        }
+        if self.pending.iter().all(Option::is_some) {
+            // Full (the IMU stopped): the oldest takes effect now.
+            self.apply_oldest_pending();
+        }
+        if let Some(slot) = self.pending.iter_mut().find(|p| p.is_none()) {
+            *slot = Some(*v);
+        }
+        if let Some(t) = self.last_imu_t_nav_us {
+            self.apply_pending_up_to(t);
+        }
+    }
+
+    /// Apply the oldest waiting velocity message.
+    fn apply_oldest_pending(&mut self) {
+        let oldest = (0..PENDING)
+            .filter(|&i| self.pending[i].is_some())
+            .min_by_key(|&i| self.pending[i].map_or(u64::MAX, |v| v.t_nav_us));
+        if let Some(v) = oldest.and_then(|i| self.pending[i].take()) {
+            self.apply_velocity(&v);
+        }
+    }
+
+    /// Apply the waiting velocity messages with `t_nav <= t_nav_us`, oldest first.
+    fn apply_pending_up_to(&mut self, t_nav_us: u64) {
+        loop {
+            let next = (0..PENDING)
+                .filter(|&i| self.pending[i].is_some_and(|v| v.t_nav_us <= t_nav_us))
+                .min_by_key(|&i| self.pending[i].map_or(u64::MAX, |v| v.t_nav_us));
+            let Some(v) = next.and_then(|i| self.pending[i].take()) else {
+                return;
+            };
+            self.apply_velocity(&v);
+        }
+    }
+
+    fn apply_velocity(&mut self, v: &VelocityMsg) {
         let good = v.flags & velocity_flags::VALID != 0 && v.flags & velocity_flags::GATED == 0;
         match self.dr.as_mut() {
             Some(dr) if good => {
@@ -121,6 +188,11 @@ impl DrService {
     /// One IMU epoch; returns the dead-reckoned state once started.
     pub fn push_imu(&mut self, s: &ImuSample, stale_after_us: u64) -> Option<DrMsg> {
         self.ring[(s.seq % RING as u64) as usize] = (s.seq, s.device_t_us);
+        if let Some(n) = self.pending_nav.filter(|n| n.source_seq == s.seq) {
+            // The start epoch: the reckoning integrates from the next one.
+            self.push_nav(&n);
+            return None;
+        }
         let ok = s.flags & imu_flags::VALID != 0
             && s.dt_s.is_finite()
             && s.dt_s > 0.0
@@ -128,10 +200,18 @@ impl DrService {
                 .iter()
                 .chain(&s.d_v_mps)
                 .all(|x| x.is_finite());
-        let (dr, off) = (self.dr.as_mut()?, self.offset_us?);
+        let off = self.offset_us?;
+        self.dr.as_ref()?;
         if !ok {
             return None;
         }
+        let t_nav_us = (s.device_t_us as i64 + off).max(0) as u64;
+        // Readings up to the previous epoch take effect before this one.
+        if let Some(t_prev) = self.last_imu_t_nav_us {
+            self.apply_pending_up_to(t_prev);
+        }
+        self.last_imu_t_nav_us = Some(t_nav_us);
+        let dr = self.dr.as_mut()?;
         dr.push_imu(&ImuIncrement {
             t_s: s.device_t_us as f64 * 1e-6,
             dt_s: s.dt_s,
@@ -139,7 +219,6 @@ impl DrService {
             d_v_b: Vec3::from(s.d_v_mps),
         });
         let st = dr.state();
-        let t_nav_us = (s.device_t_us as i64 + off).max(0) as u64;
         let mut flags = dr_flags::INITIALISED;
         if self
             .last_velocity_t_us
@@ -161,5 +240,119 @@ impl DrService {
             calibration_updates: self.cal.map_or(0, |c| c.updates),
             ..Default::default()
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ldvnav_types::SCHEMA_VERSION;
+
+    fn imu(seq: u64) -> ImuSample {
+        // Turning left at 10 deg/s with a little forward acceleration.
+        let w = 10f64.to_radians();
+        ImuSample {
+            schema: SCHEMA_VERSION,
+            flags: imu_flags::VALID,
+            seq,
+            t_ns: 0,
+            device_t_us: 1_000_000 + seq * 5_000,
+            device_counter: seq as u32,
+            reserved: 0,
+            dt_s: 0.005,
+            d_theta_rad: [0.0, 0.0, w * 0.005],
+            d_v_mps: [0.0, 0.5 * 0.005, 9.81 * 0.005],
+        }
+    }
+
+    fn start_nav() -> NavStateMsg {
+        NavStateMsg {
+            schema: SCHEMA_VERSION,
+            flags: nav_flags::ALIGNED,
+            t_nav_us: 1_000_000,
+            source_seq: 0,
+            lat_rad: 0.5,
+            lon_rad: 2.0,
+            h_m: 50.0,
+            ..Default::default()
+        }
+    }
+
+    fn vel(k: u64) -> VelocityMsg {
+        VelocityMsg {
+            schema: SCHEMA_VERSION,
+            flags: velocity_flags::VALID,
+            t_nav_us: 1_000_000 + k * 5_000,
+            reading_mps: 5.0 + 0.01 * k as f64,
+            ..Default::default()
+        }
+    }
+
+    /// Run 400 epochs with a reading at every second one, delivered in
+    /// batches of `batch` epochs with the batch's readings first (as the
+    /// process drains its queues): readings then arrive before IMU epochs
+    /// that precede them.
+    fn run(batch: u64) -> Vec<DrMsg> {
+        let mut svc = DrService::new(MeasOptions {
+            model: nav_core::calib::LdvModelKind::CarrierCentre,
+            exact_rotation: true,
+            slip_state: false,
+            pitch_state: false,
+        });
+        svc.push_nav(&start_nav());
+        // The start epoch (readings before the start are not used).
+        assert!(svc.push_imu(&imu(0), u64::MAX).is_none());
+        let mut out = Vec::new();
+        let mut k = 1;
+        while k < 400 {
+            // Readings of this batch first (as the process drains them),
+            // then its IMU epochs.
+            let end = (k + batch).min(400);
+            for j in (k..end).filter(|j| j % 2 == 0) {
+                svc.push_velocity(&vel(j));
+            }
+            for j in k..end {
+                out.extend(svc.push_imu(&imu(j), u64::MAX));
+            }
+            k = end;
+        }
+        out
+    }
+
+    #[test]
+    fn readings_take_effect_in_time_order_whatever_the_arrival_order() {
+        // Batch 1: each reading arrives just before its own epoch, which is
+        // exactly the order of the offline reckoning (after epoch t_k >= t_l).
+        let one_by_one = run(1);
+        assert_eq!(one_by_one.len(), 399);
+        for batch in [2, 3, 4, 7] {
+            assert_eq!(run(batch), one_by_one, "batch {batch}");
+        }
+        // The readings did change the result (the test would pass vacuously otherwise).
+        assert!(one_by_one.last().unwrap().distance_m > 5.0);
+    }
+
+    #[test]
+    fn start_waits_for_its_imu_epoch() {
+        let mut svc = DrService::new(MeasOptions {
+            model: nav_core::calib::LdvModelKind::CarrierCentre,
+            exact_rotation: true,
+            slip_state: false,
+            pitch_state: false,
+        });
+        let mut n = start_nav();
+        n.source_seq = 3;
+        svc.push_nav(&n);
+        for j in 0..3 {
+            assert!(svc.push_imu(&imu(j), u64::MAX).is_none());
+        }
+        assert!(
+            svc.push_imu(&imu(3), u64::MAX).is_none(),
+            "the start epoch itself"
+        );
+        assert!(
+            svc.push_imu(&imu(4), u64::MAX).is_some(),
+            "integrates from the next"
+        );
     }
 }

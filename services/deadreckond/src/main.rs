@@ -1,5 +1,8 @@
 //! `deadreckond`: subscribes to the IMU and to fusiond's velocity, calibration
 //! and navigation state; publishes the dead-reckoned position on `ldvnav/dr`.
+//! Wakes on velocity and calibration messages (or after 20 ms while IMU
+//! samples flow) and drains everything then, velocity messages taking
+//! effect in time order among the IMU epochs (`DrService::push_velocity`).
 #![forbid(unsafe_code)]
 use anyhow::{Context, Result};
 use clap::Parser;
@@ -11,6 +14,11 @@ use driver_common::{
 use ldvnav_types::{service, CalibrationMsg, DrMsg, ImuSample, NavStateMsg, VelocityMsg};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
+
+/// Longest wait while IMU samples arrive (no velocity messages).
+const BUSY_WAIT: Duration = Duration::from_millis(20);
+/// Longest wait when idle.
+const IDLE_WAIT: Duration = Duration::from_millis(200);
 
 #[derive(Parser)]
 #[command(
@@ -34,7 +42,10 @@ fn run(cli: &Cli) -> Result<()> {
         .with_context(|| format!("{}: invalid configuration", cli.config.display()))?;
     let mut svc = DrService::new(cfg.navigator()?.ldv.meas);
     let node = node(&IpcSettings::from_env("deadreckond")?)?;
-    let imu = EventSubscriber::<ImuSample>::new(&node, service::IMU, service::IMU_EVENT)?;
+    // Woken by fusiond's velocity (100 Hz) and calibration only; the IMU
+    // and nav streams are drained at each wake-up without listeners of
+    // their own (a third of the wake-ups; docs/services.md).
+    let imu = EventSubscriber::<ImuSample>::polling(&node, service::IMU)?;
     let vel =
         EventSubscriber::<VelocityMsg>::new(&node, service::VELOCITY, service::VELOCITY_EVENT)?;
     let cal = EventSubscriber::<CalibrationMsg>::new(
@@ -42,26 +53,20 @@ fn run(cli: &Cli) -> Result<()> {
         service::CALIBRATION,
         service::CALIBRATION_EVENT,
     )?;
-    let nav = EventSubscriber::<NavStateMsg>::new(&node, service::NAV, service::NAV_EVENT)?;
+    let nav = EventSubscriber::<NavStateMsg>::polling(&node, service::NAV)?;
     let mut out = EventPublisher::<DrMsg>::new(&node, service::DR, service::DR_EVENT)?;
     let ws = waitset()?;
-    let guards = [
-        attach(&ws, &imu)?,
-        attach(&ws, &vel)?,
-        attach(&ws, &cal)?,
-        attach(&ws, &nav)?,
-    ];
-    let attached: [(&_, &dyn Wakeable); 4] = [
-        (&guards[0], &imu),
-        (&guards[1], &vel),
-        (&guards[2], &cal),
-        (&guards[3], &nav),
-    ];
+    let guards = [attach(&ws, &vel)?, attach(&ws, &cal)?];
+    let attached: [(&_, &dyn Wakeable); 2] = [(&guards[0], &vel), (&guards[1], &cal)];
     let mut sd = SystemdNotifier::new();
     sd.ready();
     let mut last_tick = Instant::now();
+    // While IMU samples flow, wake at least every BUSY_WAIT so the reckoning
+    // goes on without velocity messages (alignment, LDV lost); idle, every
+    // IDLE_WAIT (the watchdog ping).
+    let mut timeout = IDLE_WAIT;
     loop {
-        if !wait_once(&ws, &attached, Duration::from_millis(200)) {
+        if !wait_once(&ws, &attached, timeout) {
             break;
         }
         while let Some(c) = cal.receive()? {
@@ -70,7 +75,14 @@ fn run(cli: &Cli) -> Result<()> {
         while let Some(v) = vel.receive()? {
             svc.push_velocity(&v);
         }
+        // Nav first: a start message usually refers to an IMU epoch still
+        // in the queue, and then the reckoning starts exactly there.
+        while let Some(n) = nav.receive()? {
+            svc.push_nav(&n);
+        }
+        timeout = IDLE_WAIT;
         while let Some(s) = imu.receive()? {
+            timeout = BUSY_WAIT;
             if let Some(m) = svc.push_imu(&s, cli.stale_ms * 1000) {
                 let now = monotonic_ns();
                 out.publish(|seq| DrMsg {
@@ -79,13 +91,6 @@ fn run(cli: &Cli) -> Result<()> {
                     ..m
                 })?;
             }
-            // A nav message for an epoch seen just now can start the reckoning.
-            while let Some(n) = nav.receive()? {
-                svc.push_nav(&n);
-            }
-        }
-        while let Some(n) = nav.receive()? {
-            svc.push_nav(&n);
         }
         sd.ping();
         if last_tick.elapsed() >= Duration::from_secs(1) {

@@ -2,7 +2,8 @@
 //! fusiond, deadreckond and loggerd run as processes while the drivers
 //! replay a simulated drive at 1x; CPU time of each (user + system, from
 //! /proc) is measured over a window of the navigating drive and reported as
-//! a share of one core, with each process's resident and peak memory.
+//! a share of one core, with each process's wake-ups (voluntary context
+//! switches) per second, CPU per wake-up, and resident and peak memory.
 //! `cargo run --release -p ldvnav --example cpu_1x [-- WINDOW_S]` (default 60).
 use ldvnav::pipeline::{Bins, System};
 use ldvnav::replay::DriveReplay;
@@ -58,20 +59,24 @@ fn main() -> anyhow::Result<()> {
         .iter()
         .map(|p| sys.cpu_s(p).unwrap_or(f64::NAN))
         .collect();
+    let w0: Vec<u64> = PROCS.iter().map(|p| sys.wakeups(p).unwrap_or(0)).collect();
     let t0 = std::time::Instant::now();
     std::thread::sleep(r.until(45.0 + window));
     let dt = t0.elapsed().as_secs_f64();
     let mut total = 0.0;
     println!(
-        "{:<18} {:>10} {:>12} {:>10} {:>10}",
-        "process", "CPU s", "% one core", "RSS kB", "peak kB"
+        "{:<18} {:>10} {:>12} {:>10} {:>12} {:>10} {:>10}",
+        "process", "CPU s", "% one core", "wakes/s", "us per wake", "RSS kB", "peak kB"
     );
     for (i, p) in PROCS.iter().enumerate() {
         let c = sys.cpu_s(p).unwrap_or(f64::NAN) - c0[i];
+        let w = sys.wakeups(p).unwrap_or(0).saturating_sub(w0[i]) as f64;
         total += c;
         println!(
-            "{p:<18} {c:>10.3} {:>12.3} {:>10} {:>10}",
+            "{p:<18} {c:>10.3} {:>12.3} {:>10.0} {:>12.1} {:>10} {:>10}",
             100.0 * c / dt,
+            w / dt,
+            1e6 * c / w.max(1.0),
             sys.rss_kb(p).unwrap_or(0),
             sys.peak_rss_kb(p).unwrap_or(0)
         );

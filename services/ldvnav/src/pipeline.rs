@@ -306,6 +306,21 @@ impl System {
         Some((u + s) / CLK_TCK)
     }
 
+    /// Voluntary context switches of all threads of `name` so far (each is
+    /// a sleep the process gave up the CPU for: its wake-ups), from /proc.
+    pub fn wakeups(&self, name: &str) -> Option<u64> {
+        let dir = std::fs::read_dir(format!("/proc/{}/task", self.pid(name)?)).ok()?;
+        let mut n = 0;
+        for t in dir.flatten() {
+            let st = std::fs::read_to_string(t.path().join("status")).ok()?;
+            n += st
+                .lines()
+                .find_map(|l| l.strip_prefix("voluntary_ctxt_switches:"))
+                .and_then(|v| v.trim().parse::<u64>().ok())?;
+        }
+        Some(n)
+    }
+
     /// Peak resident set size of the running `name`, kB (VmHWM).
     pub fn peak_rss_kb(&self, name: &str) -> Option<u64> {
         let st = std::fs::read_to_string(format!("/proc/{}/status", self.pid(name)?)).ok()?;

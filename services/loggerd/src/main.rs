@@ -1,8 +1,9 @@
 //! `loggerd`: subscribes to every ldv-nav service and writes them to rotating
 //! log files (`loggerd::RotatingLog`), counting what it lost by sequence number.
 //! It sleeps on its subscriptions' events and, once woken, collects for
-//! `--batch-ms` before it waits again: idle it costs nothing, busy it wakes
-//! once per batch instead of once per message.
+//! up to `--batch-ms` (shorter while a stream is fast) before it waits
+//! again: idle it costs nothing, busy it wakes once per batch instead of
+//! once per message.
 #![forbid(unsafe_code)]
 use anyhow::Result;
 use clap::Parser;
@@ -17,7 +18,7 @@ use ldvnav_types::*;
 use loggerd::{RotateConfig, RotatingLog};
 use std::cell::Cell;
 use std::path::PathBuf;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 #[derive(Parser, Debug)]
 #[command(name = "loggerd", version, about = "ldv-nav logger")]
@@ -28,10 +29,11 @@ struct Cli {
     /// fsync period, ms (the most a crash can lose).
     #[arg(long, default_value_t = 1000)]
     fsync_ms: u64,
-    /// After each wake-up, collect for this long before waiting again (ms,
-    /// 0..=20; 0: wake per message). Subscriber buffers hold 400 samples, so
-    /// at 50x replay (10 kHz IMU) a batch must stay well under 40 ms.
-    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(0..=20))]
+    /// After each wake-up, collect for up to this long before waiting again
+    /// (ms, 0..=20; 0: wake per message). Shortened while a stream is fast:
+    /// a batch brings at most ~100 samples of any one stream, a quarter of
+    /// a subscriber's 400-sample buffer (at 50x replay, 10 kHz IMU: 10 ms).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(0..=20))]
     batch_ms: u64,
     /// Start a new file after this many MiB.
     #[arg(long, default_value_t = 256)]
@@ -40,6 +42,10 @@ struct Cli {
     #[arg(long, default_value_t = 3600)]
     rotate_s: u64,
 }
+
+/// A batch is cut short so that no stream brings more samples than this
+/// into it (a quarter of a subscriber's buffer).
+const BATCH_SAMPLES: f64 = 100.0;
 
 /// One subscribed service.
 trait Tap: Wakeable {
@@ -154,14 +160,26 @@ fn run(cli: &Cli) -> Result<()> {
     let mut sd = SystemdNotifier::new();
     sd.ready();
     let tick = Duration::from_millis(cli.fsync_ms.clamp(10, 200));
-    let batch = Duration::from_millis(cli.batch_ms);
+    let max_batch = Duration::from_millis(cli.batch_ms);
+    let mut last = Instant::now();
     loop {
         if !wait_once(&ws, &attached, tick) {
             break;
         }
+        let mut most = 0;
         for t in &taps {
-            t.drain(&mut log)?;
+            most = most.max(t.drain(&mut log)?);
         }
+        // The next batch at the rate just seen: at most BATCH_SAMPLES of the
+        // busiest stream.
+        let now = Instant::now();
+        let rate = most as f64 / (now - last).as_secs_f64().max(1e-6);
+        last = now;
+        let batch = if rate > 0.0 {
+            max_batch.min(Duration::from_secs_f64(BATCH_SAMPLES / rate))
+        } else {
+            max_batch
+        };
         log.maintain(monotonic_ns())?;
         sd.ping();
         // Let a batch collect; SIGTERM / SIGINT ends the wait early.
