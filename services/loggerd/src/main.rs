@@ -96,15 +96,31 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub
     }
 }
 
+/// Whether a stream wakes loggerd, or is read at the wake-ups of others.
+#[derive(Clone, Copy, PartialEq)]
+enum Wake {
+    /// Its own listener: the drivers' raw streams and the 1 Hz statuses.
+    Yes,
+    /// No listener: fusiond's and deadreckond's outputs, which flow only
+    /// while the raw streams do (nav and dr per IMU epoch, velocity per
+    /// LDV reading) or slowly (calibration); read at every wake-up and at
+    /// least every fsync tick. Their publishers then notify one listener
+    /// fewer per message.
+    Polled,
+}
+
 fn sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static>(
     node: &Node<ipc::Service>,
-    service: &str,
-    event: &str,
+    (service, event): (&str, &str),
+    wake: Wake,
     index: u8,
     wrap: fn(T) -> Record,
 ) -> Result<Box<dyn Tap>> {
     Ok(Box::new(Sub {
-        sub: EventSubscriber::<T>::new(node, service, event)?,
+        sub: match wake {
+            Wake::Yes => EventSubscriber::<T>::new(node, service, event)?,
+            Wake::Polled => EventSubscriber::<T>::polling(node, service)?,
+        },
         index,
         wrap,
         reported: Cell::new(0),
@@ -114,27 +130,40 @@ fn sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static>(
 fn run(cli: &Cli) -> Result<()> {
     let node = node(&IpcSettings::from_env("loggerd")?)?;
     use service as s;
+    let (y, p) = (Wake::Yes, Wake::Polled);
     let taps: Vec<Box<dyn Tap>> = vec![
-        sub::<ImuSample>(&node, s::IMU, s::IMU_EVENT, 0, Record::Imu)?,
-        sub::<LdvSample>(&node, s::LDV, s::LDV_EVENT, 1, Record::Ldv)?,
+        sub::<ImuSample>(&node, (s::IMU, s::IMU_EVENT), y, 0, Record::Imu)?,
+        sub::<LdvSample>(&node, (s::LDV, s::LDV_EVENT), y, 1, Record::Ldv)?,
         sub::<DriverStatus>(
             &node,
-            s::DRIVER_STATUS,
-            s::DRIVER_STATUS_EVENT,
+            (s::DRIVER_STATUS, s::DRIVER_STATUS_EVENT),
+            y,
             2,
             Record::DriverStatus,
         )?,
-        sub::<VelocityMsg>(&node, s::VELOCITY, s::VELOCITY_EVENT, 3, Record::Velocity)?,
-        sub::<NavStateMsg>(&node, s::NAV, s::NAV_EVENT, 4, Record::Nav)?,
+        sub::<VelocityMsg>(
+            &node,
+            (s::VELOCITY, s::VELOCITY_EVENT),
+            p,
+            3,
+            Record::Velocity,
+        )?,
+        sub::<NavStateMsg>(&node, (s::NAV, s::NAV_EVENT), p, 4, Record::Nav)?,
         sub::<CalibrationMsg>(
             &node,
-            s::CALIBRATION,
-            s::CALIBRATION_EVENT,
+            (s::CALIBRATION, s::CALIBRATION_EVENT),
+            p,
             5,
             Record::Calibration,
         )?,
-        sub::<FusionStatus>(&node, s::STATUS, s::STATUS_EVENT, 6, Record::FusionStatus)?,
-        sub::<DrMsg>(&node, s::DR, s::DR_EVENT, 7, Record::Dr)?,
+        sub::<FusionStatus>(
+            &node,
+            (s::STATUS, s::STATUS_EVENT),
+            y,
+            6,
+            Record::FusionStatus,
+        )?,
+        sub::<DrMsg>(&node, (s::DR, s::DR_EVENT), p, 7, Record::Dr)?,
     ];
     let mut log = RotatingLog::new(
         RotateConfig {
@@ -149,13 +178,18 @@ fn run(cli: &Cli) -> Result<()> {
     tracing::info!("logging to {}", log.path().display());
     let ws = waitset()?;
     let mut guards = Vec::new();
-    for t in &taps {
-        guards.push(attach(&ws, t.as_ref())?);
+    let waking: Vec<&dyn Tap> = taps
+        .iter()
+        .map(|t| t.as_ref())
+        .filter(|t| t.listener().is_some())
+        .collect();
+    for t in &waking {
+        guards.push(attach(&ws, *t)?);
     }
     let attached: Vec<(&_, &dyn Wakeable)> = guards
         .iter()
-        .zip(&taps)
-        .map(|(g, t)| (g, t.as_ref() as &dyn Wakeable))
+        .zip(&waking)
+        .map(|(g, t)| (g, *t as &dyn Wakeable))
         .collect();
     let mut sd = SystemdNotifier::new();
     sd.ready();
