@@ -110,6 +110,10 @@ impl<const N: usize> Kf<N> {
             (n..N).all(|i| (0..N).all(|j| self.p[(i, j)] == 0.0)),
             "P beyond the leading {n} states must be zero"
         );
+        debug_assert!(
+            (n..N).all(|c| (0..M).all(|j| h[(j, c)] == 0.0)),
+            "H beyond the leading {n} states must be zero"
+        );
         // U^T = P H^T (P symmetric), summed only over the columns of H that
         // are not all zero (the LDV rows never touch POS or BA): the same
         // sums as the dense product, without its zero terms.
@@ -137,11 +141,12 @@ impl<const N: usize> Kf<N> {
         }
         let k = ut * s_inv; // eq. (K.2)
         let dx = k * z; // eq. (K.3)
-                        // eq. (K.4'): P - K U - (K U)^T + K S K^T = P + X + X^T with
-                        // X = K W, W = S K^T / 2 - U; W^T = (K S) / 2 - U^T. Upper triangle
-                        // of X + X^T, sum_m (K[i, m] W^T[j, m] + W^T[i, m] K[j, m]), computed
-                        // column by column (contiguous, no N x N temporary), then mirrored
-                        // (P is symmetric on entry).
+
+        // eq. (K.4'): P - K U - (K U)^T + K S K^T = P + X + X^T with
+        // X = K W, W = S K^T / 2 - U; W^T = (K S) / 2 - U^T. Upper triangle
+        // of X + X^T, sum_m (K[i, m] W^T[j, m] + W^T[i, m] K[j, m]), computed
+        // column by column (contiguous, no N x N temporary), then mirrored
+        // (P is symmetric on entry).
         let wt = 0.5 * (k * s) - ut;
         let (ks, ws) = (k.as_slice(), wt.as_slice());
         let ps = self.p.as_mut_slice();
