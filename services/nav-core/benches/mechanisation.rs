@@ -4,6 +4,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use nav_core::mech::Strapdown;
 use nav_core::{error_model, NavState};
+use nav_sim::replay::{ldv_samples, navigator, push_epoch};
 use nav_sim::{drives, simulate, SimConfig};
 
 fn bench(c: &mut Criterion) {
@@ -46,33 +47,14 @@ fn bench(c: &mut Criterion) {
     // The whole navigator: alignment (60 s) then SINS + 23-state calibration
     // filter with an LDV/NHC update at every LDV sample (100 Hz).
     let rec60 = simulate(&drives::short_drive(60.0, 30.0), &SimConfig::paper(1));
-    let ldv60: Vec<nav_core::navigator::LdvSample> = rec60
-        .ldv
-        .iter()
-        .map(|l| nav_core::navigator::LdvSample {
-            t_s: l.t_s,
-            speed_mps: l.speed_mps,
-        })
-        .collect();
+    let ldv60 = ldv_samples(&rec60);
     g.throughput(Throughput::Elements(rec60.imu.len() as u64));
     g.bench_function("navigator_23_state", |b| {
         b.iter(|| {
-            let mut ins = nav_core::InsConfig::new(rec60.config.start);
-            ins.static_s = 60.0;
-            ins.coarse_s = 4.0;
-            let mut nav =
-                nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
-                    ins,
-                    ldv: Default::default(),
-                })
-                .unwrap();
+            let mut nav = navigator(&rec60, 60.0);
             let mut j = 0;
             for s in &rec60.imu {
-                let _ = nav.push_imu(black_box(s));
-                while j < ldv60.len() && ldv60[j].t_s <= s.t_s {
-                    let _ = nav.push_ldv(&ldv60[j]);
-                    j += 1;
-                }
+                push_epoch(&mut nav, black_box(s), &ldv60, &mut j);
             }
             black_box(nav.state().cal.dk)
         })
@@ -84,30 +66,11 @@ fn bench(c: &mut Criterion) {
     // replayed from a clone of the aligned navigator (as the
     // `filter_throughput` example does).
     let rec_h = simulate(&drives::hour_drive(30.0), &SimConfig::paper(1));
-    let ldv_h: Vec<nav_core::navigator::LdvSample> = rec_h
-        .ldv
-        .iter()
-        .map(|l| nav_core::navigator::LdvSample {
-            t_s: l.t_s,
-            speed_mps: l.speed_mps,
-        })
-        .collect();
-    let mut ins = nav_core::InsConfig::new(rec_h.config.start);
-    ins.static_s = 300.0;
-    ins.coarse_s = 20.0;
-    let mut aligned = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
-        ins,
-        ldv: Default::default(),
-    })
-    .unwrap();
+    let ldv_h = ldv_samples(&rec_h);
+    let mut aligned = navigator(&rec_h, 300.0);
     let (mut k0, mut j0) = (0, 0);
     while aligned.phase() != nav_core::Phase::Navigating {
-        let s = &rec_h.imu[k0];
-        let _ = aligned.push_imu(s);
-        while j0 < ldv_h.len() && ldv_h[j0].t_s <= s.t_s {
-            let _ = aligned.push_ldv(&ldv_h[j0]);
-            j0 += 1;
-        }
+        push_epoch(&mut aligned, &rec_h.imu[k0], &ldv_h, &mut j0);
         k0 += 1;
     }
     let mut g = c.benchmark_group("hour_drive");
@@ -118,11 +81,7 @@ fn bench(c: &mut Criterion) {
             let mut nav = aligned.clone();
             let mut j = j0;
             for s in &rec_h.imu[k0..] {
-                let _ = nav.push_imu(black_box(s));
-                while j < ldv_h.len() && ldv_h[j].t_s <= s.t_s {
-                    let _ = nav.push_ldv(&ldv_h[j]);
-                    j += 1;
-                }
+                push_epoch(&mut nav, black_box(s), &ldv_h, &mut j);
             }
             black_box(nav.state().cal.dk)
         })

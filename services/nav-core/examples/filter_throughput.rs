@@ -6,8 +6,8 @@
 //! aligned once; each repeat replays the navigation phase from a clone of
 //! the aligned navigator, and the best repeat is reported. `short` (6.5-min
 //! drive, 60 s static) is for `scripts/filter_instructions.sh` (callgrind).
-use nav_core::navigator::{LdvSample, Navigator, NavigatorConfig};
-use nav_core::{InsConfig, Phase};
+use nav_core::Phase;
+use nav_sim::replay::{ldv_samples, navigator, push_epoch};
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Instant;
 
@@ -25,33 +25,15 @@ fn main() {
         other => panic!("unknown drive {other:?}: hour, paper or short"),
     };
     let rec = simulate(&profile, &cfg);
-    let ldv: Vec<LdvSample> = rec
-        .ldv
-        .iter()
-        .map(|l| LdvSample {
-            t_s: l.t_s,
-            speed_mps: l.speed_mps,
-        })
-        .collect();
-    let mut ins = InsConfig::new(cfg.start);
-    ins.static_s = static_s;
-    ins.coarse_s = (static_s / 15.0).clamp(1.0, 60.0);
-    let mut nav = Navigator::new(NavigatorConfig {
-        ins,
-        ldv: Default::default(),
-    })
-    .unwrap();
+    let ldv = ldv_samples(&rec);
+    let mut nav = navigator(&rec, static_s);
 
     // Alignment, once: until the navigator hands over to the aided filter.
     let mut j = 0;
     let t0 = Instant::now();
     let mut k_nav = rec.imu.len();
     for (k, s) in rec.imu.iter().enumerate() {
-        let _ = nav.push_imu(s);
-        while j < ldv.len() && ldv[j].t_s <= s.t_s {
-            let _ = nav.push_ldv(&ldv[j]);
-            j += 1;
-        }
+        push_epoch(&mut nav, s, &ldv, &mut j);
         if nav.phase() == Phase::Navigating {
             k_nav = k + 1;
             break;
@@ -69,11 +51,7 @@ fn main() {
         let mut j = j;
         let t0 = Instant::now();
         for s in &rec.imu[k_nav..] {
-            let _ = nav.push_imu(s);
-            while j < ldv.len() && ldv[j].t_s <= s.t_s {
-                let _ = nav.push_ldv(&ldv[j]);
-                j += 1;
-            }
+            push_epoch(&mut nav, s, &ldv, &mut j);
         }
         best = best.min(t0.elapsed().as_secs_f64() / n_nav as f64);
         updates = std::hint::black_box(nav.state()).counters.updates;

@@ -23,16 +23,7 @@ pub fn gemm_acc(
     c: &mut [f64],
     ldc: usize,
 ) {
-    for j in 0..n {
-        let cj = &mut c[j * ldc..j * ldc + m];
-        for p in 0..k {
-            let s = alpha * b[p * b_rs + j * b_cs];
-            let ap = &a[p * lda..p * lda + m];
-            for (ci, ai) in cj.iter_mut().zip(ap) {
-                *ci += ai * s;
-            }
-        }
-    }
+    kernel::<false, false>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
 }
 
 /// [`gemm_acc`] for a sparse `B`: a zero `B[(p, j)]` adds nothing, so its
@@ -53,20 +44,7 @@ pub fn gemm_acc_sparse_b(
     c: &mut [f64],
     ldc: usize,
 ) {
-    for j in 0..n {
-        let cj = &mut c[j * ldc..j * ldc + m];
-        for p in 0..k {
-            let bpj = b[p * b_rs + j * b_cs];
-            if bpj == 0.0 {
-                continue;
-            }
-            let s = alpha * bpj;
-            let ap = &a[p * lda..p * lda + m];
-            for (ci, ai) in cj.iter_mut().zip(ap) {
-                *ci += ai * s;
-            }
-        }
-    }
+    kernel::<false, true>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
 }
 
 /// `C[m x n] = alpha * A[m x k] * B[k x n]`, overwriting `C` (which need
@@ -89,14 +67,48 @@ pub fn gemm_into(
     ldc: usize,
 ) {
     debug_assert!(k >= 1);
+    kernel::<true, false>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
+}
+
+/// The one loop nest behind the three products: `OVERWRITE` makes the
+/// first term of each column a store instead of an add, `SKIP_ZERO_B`
+/// skips the column pass of a zero `B[(p, j)]` (not combined with
+/// `OVERWRITE`: a skipped first term would leave the column unwritten).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn kernel<const OVERWRITE: bool, const SKIP_ZERO_B: bool>(
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f64,
+    a: &[f64],
+    lda: usize,
+    b: &[f64],
+    b_rs: usize,
+    b_cs: usize,
+    c: &mut [f64],
+    ldc: usize,
+) {
+    const { assert!(!(OVERWRITE && SKIP_ZERO_B)) };
     for j in 0..n {
         let cj = &mut c[j * ldc..j * ldc + m];
-        let s = alpha * b[j * b_cs];
-        for (ci, ai) in cj.iter_mut().zip(&a[..m]) {
-            *ci = ai * s;
-        }
-        for p in 1..k {
-            let s = alpha * b[p * b_rs + j * b_cs];
+        // The first term stored, peeled off the loop so the loop stays a
+        // plain multiply-add the compiler unrolls.
+        let first = if OVERWRITE {
+            let s = alpha * b[j * b_cs];
+            for (ci, ai) in cj.iter_mut().zip(&a[..m]) {
+                *ci = ai * s;
+            }
+            1
+        } else {
+            0
+        };
+        for p in first..k {
+            let bpj = b[p * b_rs + j * b_cs];
+            if SKIP_ZERO_B && bpj == 0.0 {
+                continue;
+            }
+            let s = alpha * bpj;
             let ap = &a[p * lda..p * lda + m];
             for (ci, ai) in cj.iter_mut().zip(ap) {
                 *ci += ai * s;
