@@ -3,5 +3,6 @@
 //! in `integration-tests/`).
 #![forbid(unsafe_code)]
 pub mod pipeline;
+pub mod procfs;
 pub mod replay;
 pub mod report;

@@ -12,9 +12,6 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
 
-/// Clock ticks per second of /proc/PID/stat (USER_HZ: 100 on every Linux ABI).
-const CLK_TCK: f64 = 100.0;
-
 /// The process binaries of the system.
 pub const BINARIES: [&str; 5] = [
     "imu-can-driver",
@@ -290,43 +287,23 @@ impl System {
 
     /// Resident set size of the running `name`, kB (from /proc).
     pub fn rss_kb(&self, name: &str) -> Option<u64> {
-        let st = std::fs::read_to_string(format!("/proc/{}/status", self.pid(name)?)).ok()?;
-        st.lines()
-            .find_map(|l| l.strip_prefix("VmRSS:"))
-            .and_then(|v| v.split_whitespace().next()?.parse().ok())
+        crate::procfs::status_kb(self.pid(name)?, "VmRSS")
     }
 
     /// CPU time `name` has used so far (user + system), s, from /proc.
     pub fn cpu_s(&self, name: &str) -> Option<f64> {
-        let st = std::fs::read_to_string(format!("/proc/{}/stat", self.pid(name)?)).ok()?;
-        // Fields after the command name (which may hold spaces) in parentheses.
-        let rest = st.rsplit_once(')')?.1;
-        let f: Vec<&str> = rest.split_whitespace().collect();
-        let (u, s): (f64, f64) = (f.get(11)?.parse().ok()?, f.get(12)?.parse().ok()?);
-        Some((u + s) / CLK_TCK)
+        crate::procfs::cpu_s(self.pid(name)?)
     }
 
     /// Voluntary context switches of all threads of `name` so far (each is
     /// a sleep the process gave up the CPU for: its wake-ups), from /proc.
     pub fn wakeups(&self, name: &str) -> Option<u64> {
-        let dir = std::fs::read_dir(format!("/proc/{}/task", self.pid(name)?)).ok()?;
-        let mut n = 0;
-        for t in dir.flatten() {
-            let st = std::fs::read_to_string(t.path().join("status")).ok()?;
-            n += st
-                .lines()
-                .find_map(|l| l.strip_prefix("voluntary_ctxt_switches:"))
-                .and_then(|v| v.trim().parse::<u64>().ok())?;
-        }
-        Some(n)
+        crate::procfs::wakeups(self.pid(name)?)
     }
 
     /// Peak resident set size of the running `name`, kB (VmHWM).
     pub fn peak_rss_kb(&self, name: &str) -> Option<u64> {
-        let st = std::fs::read_to_string(format!("/proc/{}/status", self.pid(name)?)).ok()?;
-        st.lines()
-            .find_map(|l| l.strip_prefix("VmHWM:"))
-            .and_then(|v| v.split_whitespace().next()?.parse().ok())
+        crate::procfs::status_kb(self.pid(name)?, "VmHWM")
     }
 
     /// The system's iceoryx2 prefix.

@@ -30,10 +30,12 @@ struct Cli {
     #[arg(long, default_value_t = 1000)]
     fsync_ms: u64,
     /// After each wake-up, collect for up to this long before waiting again
-    /// (ms, 0..=20; 0: wake per message). Shortened while a stream is fast:
-    /// a batch brings at most ~100 samples of any one stream, a quarter of
-    /// a subscriber's 400-sample buffer (at 50x replay, 10 kHz IMU: 10 ms).
-    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(0..=20))]
+    /// (ms, 0..=1000; 0: wake per message). Shortened while a stream is
+    /// fast: a batch brings at most ~100 samples of any one stream, a
+    /// quarter of a subscriber's 400-sample buffer (1x, 200 Hz IMU: the
+    /// full 100 ms; 50x replay, 10 kHz IMU: 10 ms). A crash loses what the
+    /// batch holds unread, less than the `--fsync-ms` a power loss can.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(0..=1000))]
     batch_ms: u64,
     /// Start a new file after this many MiB.
     #[arg(long, default_value_t = 256)]
