@@ -74,6 +74,7 @@ fn every_process_killed_and_restarted_mid_drive() {
         prefix: sys.prefix().to_string(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     };
     let mut kill_ns = Vec::new();
     let mut step = |sys: &mut ldvnav::pipeline::System, name: &str, (kill, back): (f64, f64)| {

@@ -59,11 +59,18 @@ pub struct IpcSettings {
     /// overwriting its oldest sample. For replays "as fast as the
     /// subscribers take it"; every process of the system must agree.
     pub backpressure: bool,
+    /// Samples each subscriber's buffer holds (default [`SUBSCRIBER_BUFFER`]):
+    /// how long a stalled subscriber can fall behind before it loses its
+    /// oldest samples. Every process of the system must agree: a process
+    /// asking for more than the services were created with cannot open them.
+    pub buffer: usize,
 }
 
 impl IpcSettings {
     /// From the environment: `LDVNAV_IPC_PREFIX` (default `iox2_`),
-    /// `LDVNAV_IPC_ROOT`, `LDVNAV_IPC_BACKPRESSURE` (`0` or `1`, default 0).
+    /// `LDVNAV_IPC_ROOT`, `LDVNAV_IPC_BACKPRESSURE` (`0` or `1`, default 0),
+    /// `LDVNAV_IPC_BUFFER` (samples, [`BUFFER_RANGE`], default
+    /// [`SUBSCRIBER_BUFFER`]).
     pub fn from_env(node_name: &str) -> Result<Self, IpcError> {
         let backpressure = match std::env::var("LDVNAV_IPC_BACKPRESSURE").as_deref() {
             Err(_) | Ok("") | Ok("0") => false,
@@ -75,6 +82,21 @@ impl IpcSettings {
                 })
             }
         };
+        let buffer = match std::env::var("LDVNAV_IPC_BUFFER").as_deref() {
+            Err(_) | Ok("") => SUBSCRIBER_BUFFER,
+            Ok(v) => v
+                .parse::<usize>()
+                .ok()
+                .filter(|b| BUFFER_RANGE.contains(b))
+                .ok_or_else(|| IpcError::Config {
+                    field: "LDVNAV_IPC_BUFFER",
+                    reason: format!(
+                        "'{v}': must be a whole number of samples in {}..={}",
+                        BUFFER_RANGE.start(),
+                        BUFFER_RANGE.end()
+                    ),
+                })?,
+        };
         Ok(Self {
             node_name: node_name.into(),
             prefix: std::env::var("LDVNAV_IPC_PREFIX").unwrap_or_else(|_| "iox2_".into()),
@@ -82,6 +104,7 @@ impl IpcSettings {
                 .ok()
                 .filter(|r| !r.is_empty()),
             backpressure,
+            buffer,
         })
     }
 }
@@ -111,6 +134,13 @@ fn ipc_config(s: &IpcSettings) -> Result<Config, IpcError> {
 /// Create the node; stale resources of crashed nodes with the same prefix are cleaned first.
 pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
     let mut config = ipc_config(s)?;
+    if !BUFFER_RANGE.contains(&s.buffer) {
+        return Err(IpcError::Config {
+            field: "ipc.buffer",
+            reason: format!("{} samples: not in {BUFFER_RANGE:?}", s.buffer),
+        });
+    }
+    config.defaults.publish_subscribe.subscriber_max_buffer_size = s.buffer;
     if s.backpressure {
         let d = &mut config.defaults.publish_subscribe;
         d.enable_safe_overflow = false;
@@ -179,7 +209,7 @@ pub fn open_pubsub<T: std::fmt::Debug + ZeroCopySend + 'static>(
     })?;
     node.service_builder(&name)
         .publish_subscribe::<T>()
-        .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+        .subscriber_max_buffer_size(buffer_of(node))
         .history_size(0)
         .max_subscribers(16)
         .max_publishers(2)
@@ -205,8 +235,19 @@ pub struct EventPublisher<T: std::fmt::Debug + ZeroCopySend + 'static> {
 /// Longest a publisher waits for one subscriber under back-pressure.
 pub const BACKPRESSURE_MAX_WAIT: std::time::Duration = std::time::Duration::from_secs(2);
 
-/// Buffer of every subscriber, samples: 2 s of 200 Hz data.
+/// Default buffer of every subscriber, samples: 2 s of 200 Hz data.
 pub const SUBSCRIBER_BUFFER: usize = 400;
+
+/// Subscriber buffers [`IpcSettings::buffer`] may ask for.
+pub const BUFFER_RANGE: std::ops::RangeInclusive<usize> = 16..=20_000;
+
+/// The subscriber buffer of the system `node` belongs to (its settings).
+pub fn buffer_of(node: &Node<ipc::Service>) -> usize {
+    node.config()
+        .defaults
+        .publish_subscribe
+        .subscriber_max_buffer_size
+}
 
 impl<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> EventPublisher<T> {
     /// Open or create `service` and `service` + `/event`.
@@ -288,7 +329,7 @@ pub fn subscriber<T: std::fmt::Debug + ZeroCopySend + Copy + 'static>(
 ) -> Result<iceoryx2::port::subscriber::Subscriber<ipc::Service, T, ()>, IpcError> {
     let ps = open_pubsub::<T>(node, service)?;
     ps.subscriber_builder()
-        .buffer_size(SUBSCRIBER_BUFFER)
+        .buffer_size(buffer_of(node))
         .create()
         .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))
 }

@@ -2,7 +2,7 @@
 //! service's event, so a process sleeps on a WaitSet instead of polling, and
 //! a sequence-number tracker that counts what the publisher sent but this
 //! subscriber never saw.
-use crate::{open_pubsub, IpcError, SUBSCRIBER_BUFFER};
+use crate::{buffer_of, open_pubsub, IpcError};
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
@@ -118,7 +118,7 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> EventSubscr
     pub fn polling(node: &Node<ipc::Service>, service: &str) -> Result<Self, IpcError> {
         let sub = open_pubsub::<T>(node, service)?
             .subscriber_builder()
-            .buffer_size(SUBSCRIBER_BUFFER)
+            .buffer_size(buffer_of(node))
             .create()
             .map_err(|e| IpcError::Port(service.into(), format!("{e:?}")))?;
         Ok(Self {

@@ -13,6 +13,7 @@ fn root_path_setting_moves_iceoryx2_files() {
         prefix: "ldvt_root_".into(),
         root: Some(dir.path().to_string_lossy().into_owned()),
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     };
     let a = node(&s("rp-pub")).unwrap();
     let b = node(&s("rp-sub")).unwrap();

@@ -31,6 +31,7 @@ fn bench(c: &mut Criterion) {
         prefix: "ldvb_imu_".into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     };
     let nd = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&nd, service::IMU).unwrap();

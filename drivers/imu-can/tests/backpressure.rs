@@ -42,6 +42,7 @@ fn slow_subscriber(log: &std::path::Path, backpressure: bool) -> (usize, u64, Du
         prefix: prefix.clone(),
         root: None,
         backpressure,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

@@ -52,6 +52,7 @@ fn driver_process_publishes_every_sample_in_order() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

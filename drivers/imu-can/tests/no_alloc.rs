@@ -21,6 +21,7 @@ fn decode_publish_receive_allocate_nothing_per_sample() {
         prefix: "ldvt_imu_alloc_".into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     };
     let n = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&n, service::IMU).unwrap();

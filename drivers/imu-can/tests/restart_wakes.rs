@@ -62,6 +62,7 @@ fn a_restarted_driver_wakes_the_existing_listeners() {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT).unwrap();

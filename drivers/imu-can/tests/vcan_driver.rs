@@ -61,6 +61,7 @@ fn driver_process_reads_canplayer_on_vcan() {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

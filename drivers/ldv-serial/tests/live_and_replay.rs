@@ -83,6 +83,7 @@ fn live_serial_port_through_a_pty() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();
@@ -141,6 +142,7 @@ fn replay_of_a_capture() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();

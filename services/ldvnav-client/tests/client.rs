@@ -23,6 +23,7 @@ fn subscribe_latest_and_losses() {
         prefix: "ldvt_client_".into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     };
     let client = Client::with_settings(&s).unwrap();
     let mut sub = client.subscribe::<LdvSample>().unwrap();
@@ -31,6 +32,7 @@ fn subscribe_latest_and_losses() {
         prefix: "ldvt_client_".into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let mut publ = EventPublisher::<LdvSample>::new(&pn, service::LDV, service::LDV_EVENT).unwrap();

@@ -48,6 +48,7 @@ fn relay(prefix: &str) -> anyhow::Result<()> {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })?;
     let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
     let mut out = EventPublisher::<ImuSample>::new(&me, RELAY, RELAY_EVENT)?;
@@ -98,6 +99,7 @@ fn main() -> anyhow::Result<()> {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })?;
     let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
     let ldv = EventSubscriber::<LdvSample>::new(&me, service::LDV, service::LDV_EVENT)?;

@@ -97,6 +97,8 @@ pub struct System {
     reader: Option<std::thread::JoinHandle<()>>,
     notify_path: PathBuf,
     procs: Vec<Proc>,
+    /// Environment of every process started from now on (`set_env`).
+    env: Vec<(String, String)>,
 }
 
 /// Counts of the sd_notify messages received (all processes together).
@@ -165,7 +167,15 @@ impl System {
             reader: Some(reader),
             notify_path,
             procs: Vec::new(),
+            env: Vec::new(),
         })
+    }
+
+    /// Set `key` in the environment of every process started from now on
+    /// (system-wide settings such as `LDVNAV_IPC_BUFFER`).
+    pub fn set_env(&mut self, key: &str, value: &str) {
+        self.env.retain(|(k, _)| k != key);
+        self.env.push((key.into(), value.into()));
     }
 
     /// Start `bin` as `name` with `args`; with `ready`, wait for its `READY=1`.
@@ -197,6 +207,7 @@ impl System {
             .env("LDVNAV_IPC_PREFIX", &self.prefix)
             .env("NOTIFY_SOCKET", &self.notify_path)
             .env_remove("JOURNAL_STREAM")
+            .envs(self.env.iter().map(|(k, v)| (k, v)))
             .envs(env.iter().copied())
             .stdin(Stdio::null())
             .stdout(out)

@@ -61,6 +61,7 @@ pub fn run(role: &str, prefix: &str, secs: f64) -> anyhow::Result<()> {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
+        buffer: driver_common::SUBSCRIBER_BUFFER,
     })?;
     let end = Instant::now() + Duration::from_secs_f64(secs);
     let publisher = |s: &str, e: &str| EventPublisher::<ImuSample>::new(&me, s, e);
