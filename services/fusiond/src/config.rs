@@ -59,6 +59,10 @@ pub struct Timing {
     pub ldv_timeout_ms: f64,
     /// IMU gaps up to this long are bridged at constant rate; longer ones restart the alignment, ms.
     pub max_bridge_ms: f64,
+    /// During a static alignment, with the vehicle still seen at rest, IMU
+    /// gaps up to this long only cost their samples (docs/services.md,
+    /// "Gaps"); 0: such gaps restart the alignment like any other, ms.
+    pub max_gap_at_rest_ms: f64,
     /// Added to the LDV's device time to put it on the IMU's, µs.
     pub ldv_clock_offset_us: i64,
 }
@@ -129,6 +133,7 @@ impl Default for Timing {
             imu_timeout_ms: 200.0,
             ldv_timeout_ms: 500.0,
             max_bridge_ms: 50.0,
+            max_gap_at_rest_ms: 5000.0,
             ldv_clock_offset_us: 0,
         }
     }
@@ -204,6 +209,9 @@ impl FusionConfig {
                 "timing.max_bridge_ms",
                 "must be in [0, 100) (the navigator's largest interval)",
             ));
+        }
+        if !(t.max_gap_at_rest_ms.is_finite() && (0.0..=60_000.0).contains(&t.max_gap_at_rest_ms)) {
+            return Err(bad("timing.max_gap_at_rest_ms", "must be in [0, 60000]"));
         }
         if self.output.nav_divisor == 0 {
             return Err(bad("output.nav_divisor", "must be >= 1"));

@@ -44,6 +44,8 @@ pub struct EngineCounters {
     pub bridged: u64,
     /// Navigator restarts (IMU gap too long to bridge).
     pub resets: u64,
+    /// IMU gaps during a static alignment that only cost their samples.
+    pub gaps_at_rest: u64,
     /// Alignments abandoned because the vehicle moved.
     pub align_restarts: u64,
     /// LDV readings that came before the first IMU sample.
@@ -60,6 +62,9 @@ pub struct Fusion {
     merger: Merger<ImuIn, LdvIn>,
     t0_us: Option<u64>,
     last_pushed_us: Option<i64>,
+    /// Largest |LDV speed| received since the last IMU epoch was stepped,
+    /// m/s (what the LDV saw during an IMU gap).
+    ldv_peak_since_imu_mps: f64,
     out: VecDeque<Out>,
     epochs: u64,
     last_imu_rx_ns: Option<u64>,
@@ -105,7 +110,7 @@ impl Fusion {
             nav_cfg,
             nav: None,
             det: StationaryDetector::new(StationaryConfig {
-                speed_max: 0.05,
+                speed_max: REST_SPEED_MPS,
                 ..StationaryConfig::default()
             }),
             merger: Merger::new(MergeConfig {
@@ -116,6 +121,7 @@ impl Fusion {
             }),
             t0_us: None,
             last_pushed_us: None,
+            ldv_peak_since_imu_mps: 0.0,
             out: VecDeque::with_capacity(64),
             epochs: 0,
             last_imu_rx_ns: None,
@@ -180,6 +186,10 @@ impl Fusion {
             return;
         };
         self.counters.ldv_ok += 1;
+        // Readings of an IMU gap are released after the epoch that ends it;
+        // the gap rule must see them before (at reception, so readings of
+        // later intervals may count too: on the side of "it moved").
+        self.ldv_peak_since_imu_mps = self.ldv_peak_since_imu_mps.max(s.speed_mps.abs());
         let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
         match self.ldv_guard.push(LdvIn { t_us, s: *s }) {
             // An LDV clock reset with the IMU's going on is a clock mismatch:
@@ -239,10 +249,21 @@ impl Fusion {
         }
         self.nav = None;
         self.det = StationaryDetector::new(StationaryConfig {
-            speed_max: 0.05,
+            speed_max: REST_SPEED_MPS,
             ..StationaryConfig::default()
         });
         self.last_pushed_us = None;
+    }
+
+    /// A static alignment is under way and the vehicle is still seen at
+    /// rest: by the detector, and by every LDV reading received since the
+    /// last IMU epoch (those of the gap).
+    fn aligning_at_rest(&self) -> bool {
+        self.nav
+            .as_ref()
+            .is_some_and(|n| n.phase() != Phase::Navigating)
+            && self.det.is_stationary()
+            && self.ldv_peak_since_imu_mps <= REST_SPEED_MPS
     }
 
     fn step_imu(&mut self, x: &ImuIn) {
@@ -265,6 +286,18 @@ impl Fusion {
                     inc.d_v_b *= k;
                     flags |= nav_flags::AFTER_IMU_GAP;
                     self.counters.bridged += 1;
+                } else if gap_s <= self.cfg.timing.max_gap_at_rest_ms * 1e-3
+                    && self.aligning_at_rest()
+                {
+                    // At rest the alignment averages specific force and
+                    // Earth rate: a gap only means fewer samples. The sample
+                    // keeps its own interval (docs/services.md, "Gaps").
+                    tracing::warn!(
+                        gap_s,
+                        "IMU gap during the static alignment: samples lost, alignment goes on"
+                    );
+                    flags |= nav_flags::AFTER_IMU_GAP;
+                    self.counters.gaps_at_rest += 1;
                 } else {
                     tracing::warn!(gap_s, "IMU gap too long to bridge: navigation restarts");
                     self.counters.resets += 1;
@@ -273,6 +306,7 @@ impl Fusion {
             }
         }
         self.last_pushed_us = Some(x.t_us);
+        self.ldv_peak_since_imu_mps = 0.0;
         let aligning = self
             .nav
             .as_ref()
@@ -397,6 +431,9 @@ impl Fusion {
         self.out.pop_front()
     }
 }
+
+/// Fastest LDV speed that still counts as at rest before the alignment, m/s.
+const REST_SPEED_MPS: f64 = 0.05;
 
 /// Consecutive samples behind the released time that mean a clock reset:
 /// 0.1 s of either stream.

@@ -252,7 +252,7 @@ fn run(cli: &Cli) -> Result<()> {
         start.elapsed().as_secs_f64()
     );
     println!(
-        "fusiond: {} IMU ({} lost), {} LDV ({} lost), {} updates, {} gated, calibration {}; timestamp glitches IMU {} LDV {}, clock resets IMU {} LDV {}",
+        "fusiond: {} IMU ({} lost), {} LDV ({} lost), {} updates, {} gated, calibration {}; timestamp glitches IMU {} LDV {}, clock resets IMU {} LDV {}; IMU gaps bridged {}, ridden out at rest {}, navigation restarts {}",
         si.received,
         si.lost,
         sl.received,
@@ -267,7 +267,10 @@ fn run(cli: &Cli) -> Result<()> {
         gi.glitches,
         gl.glitches,
         gi.clock_resets,
-        gl.clock_resets
+        gl.clock_resets,
+        engine.counters.bridged,
+        engine.counters.gaps_at_rest,
+        engine.counters.resets
     );
     Ok(())
 }
