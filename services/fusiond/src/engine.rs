@@ -62,9 +62,9 @@ pub struct Fusion {
     merger: Merger<ImuIn, LdvIn>,
     t0_us: Option<u64>,
     last_pushed_us: Option<i64>,
-    /// Largest |LDV speed| received since the last IMU epoch was stepped,
-    /// m/s (what the LDV saw during an IMU gap).
-    ldv_peak_since_imu_mps: f64,
+    /// The LDV readings received since the last IMU epoch was stepped
+    /// (what the LDV saw during an IMU gap).
+    witness: LdvWitness,
     out: VecDeque<Out>,
     epochs: u64,
     last_imu_rx_ns: Option<u64>,
@@ -121,7 +121,7 @@ impl Fusion {
             }),
             t0_us: None,
             last_pushed_us: None,
-            ldv_peak_since_imu_mps: 0.0,
+            witness: LdvWitness::default(),
             out: VecDeque::with_capacity(64),
             epochs: 0,
             last_imu_rx_ns: None,
@@ -186,11 +186,11 @@ impl Fusion {
             return;
         };
         self.counters.ldv_ok += 1;
+        let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
         // Readings of an IMU gap are released after the epoch that ends it;
         // the gap rule must see them before (at reception, so readings of
         // later intervals may count too: on the side of "it moved").
-        self.ldv_peak_since_imu_mps = self.ldv_peak_since_imu_mps.max(s.speed_mps.abs());
-        let t_us = s.device_t_us as i64 + self.cfg.timing.ldv_clock_offset_us - t0 as i64;
+        self.witness.push(t_us, s.speed_mps);
         match self.ldv_guard.push(LdvIn { t_us, s: *s }) {
             // An LDV clock reset with the IMU's going on is a clock mismatch:
             // the merger drops the readings as late and the status says so.
@@ -255,15 +255,15 @@ impl Fusion {
         self.last_pushed_us = None;
     }
 
-    /// A static alignment is under way and the vehicle is still seen at
-    /// rest: by the detector, and by every LDV reading received since the
-    /// last IMU epoch (those of the gap).
-    fn aligning_at_rest(&self) -> bool {
+    /// A static alignment is under way and the vehicle is seen at rest
+    /// through the IMU gap (from_us, to_us]: by the detector, and by LDV
+    /// readings that cover the gap, every one of them at rest.
+    fn at_rest_through(&self, from_us: i64, to_us: i64) -> bool {
         self.nav
             .as_ref()
             .is_some_and(|n| n.phase() != Phase::Navigating)
             && self.det.is_stationary()
-            && self.ldv_peak_since_imu_mps <= REST_SPEED_MPS
+            && self.witness.saw_rest_through(from_us, to_us)
     }
 
     fn step_imu(&mut self, x: &ImuIn) {
@@ -287,7 +287,7 @@ impl Fusion {
                     flags |= nav_flags::AFTER_IMU_GAP;
                     self.counters.bridged += 1;
                 } else if gap_s <= self.cfg.timing.max_gap_at_rest_ms * 1e-3
-                    && self.aligning_at_rest()
+                    && self.at_rest_through(last, x.t_us)
                 {
                     // At rest the alignment averages specific force and
                     // Earth rate: a gap only means fewer samples. The sample
@@ -306,7 +306,7 @@ impl Fusion {
             }
         }
         self.last_pushed_us = Some(x.t_us);
-        self.ldv_peak_since_imu_mps = 0.0;
+        self.witness = LdvWitness::default();
         let aligning = self
             .nav
             .as_ref()
@@ -434,6 +434,49 @@ impl Fusion {
 
 /// Fastest LDV speed that still counts as at rest before the alignment, m/s.
 const REST_SPEED_MPS: f64 = 0.05;
+
+/// Longest stretch of an IMU gap without an LDV reading that still counts
+/// as watched, µs (10 LDV intervals at 100 Hz).
+const WITNESS_STEP_US: i64 = 100_000;
+
+/// The LDV readings received since the last IMU epoch: their device-time
+/// span, the longest step between them and the fastest speed.
+#[derive(Debug, Clone, Copy, Default)]
+struct LdvWitness {
+    first_us: Option<i64>,
+    last_us: i64,
+    max_step_us: i64,
+    peak_mps: f64,
+}
+
+impl LdvWitness {
+    fn push(&mut self, t_us: i64, speed_mps: f64) {
+        match self.first_us {
+            None => {
+                self.first_us = Some(t_us);
+                self.last_us = t_us;
+            }
+            Some(f) => {
+                // Out of order, a reading only narrows a step it falls in;
+                // counting it as none is on the safe side.
+                self.max_step_us = self.max_step_us.max(t_us - self.last_us);
+                self.first_us = Some(f.min(t_us));
+                self.last_us = self.last_us.max(t_us);
+            }
+        }
+        self.peak_mps = self.peak_mps.max(speed_mps.abs());
+    }
+
+    /// Readings all at rest, from within WITNESS_STEP_US of `from_us` to
+    /// within it of `to_us`, no step between them longer than that.
+    fn saw_rest_through(&self, from_us: i64, to_us: i64) -> bool {
+        self.first_us
+            .is_some_and(|f| f - from_us <= WITNESS_STEP_US)
+            && to_us - self.last_us <= WITNESS_STEP_US
+            && self.max_step_us <= WITNESS_STEP_US
+            && self.peak_mps <= REST_SPEED_MPS
+    }
+}
 
 /// Consecutive samples behind the released time that mean a clock reset:
 /// 0.1 s of either stream.

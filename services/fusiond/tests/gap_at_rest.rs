@@ -1,8 +1,9 @@
 //! IMU gaps during a static alignment (docs/services.md, "Gaps"): with the
 //! vehicle still seen at rest a gap of up to `timing.max_gap_at_rest_ms`
 //! only costs its samples (the alignment ends on time, its attitude as
-//! without the gap); the same gap with the LDV seeing motion, or with the
-//! rule switched off, restarts the alignment as before.
+//! without the gap); the same gap with the LDV seeing motion, or not
+//! watching (its readings lost too), or with the rule switched off,
+//! restarts the alignment as before.
 use fusiond::config::FusionConfig;
 use fusiond::engine::Fusion;
 use nav_core::Phase;
@@ -27,14 +28,17 @@ struct Run {
     first_nav: Option<usize>,
 }
 
-/// IMU epochs 0..k_end of `rec` except those in `gap`; every LDV reading,
-/// those inside the gap at `gap_speed` if given.
-fn run(
-    rec: &Recording,
-    cfg: &FusionConfig,
-    gap: std::ops::Range<usize>,
-    gap_speed: Option<f64>,
-) -> Run {
+/// What the LDV says during the IMU gap.
+#[derive(Clone, Copy)]
+enum GapLdv {
+    Recorded,
+    Speed(f64),
+    Lost,
+}
+
+/// IMU epochs 0..k_end of `rec` except those in `gap`; the LDV readings,
+/// those inside the gap as `gap_ldv` says.
+fn run(rec: &Recording, cfg: &FusionConfig, gap: std::ops::Range<usize>, gap_ldv: GapLdv) -> Run {
     let mut f = Fusion::new(cfg, None).unwrap();
     let mut first_nav = None;
     let mut next_ldv = 0;
@@ -47,11 +51,13 @@ fn run(
         }
         while next_ldv < rec.ldv.len() && rec.ldv[next_ldv].t_s <= rec.imu[k].t_s {
             let mut l = common::ldv_msg(rec, next_ldv, T0_US);
-            if let (true, Some(v)) = (in_gap, gap_speed) {
-                l.speed_mps = v;
+            next_ldv += 1;
+            match (in_gap, gap_ldv) {
+                (true, GapLdv::Speed(v)) => l.speed_mps = v,
+                (true, GapLdv::Lost) => continue,
+                _ => {}
             }
             f.push_ldv(&l, now);
-            next_ldv += 1;
         }
         f.tick(now);
         while f.pop_output().is_some() {}
@@ -66,8 +72,8 @@ fn run(
 fn a_gap_at_rest_costs_only_its_samples() {
     let rec = simulate(&drives::short_drive(30.0, 30.0), &SimConfig::paper(5));
     let cfg = config("");
-    let clean = run(&rec, &cfg, 0..0, None);
-    let gappy = run(&rec, &cfg, GAP, None);
+    let clean = run(&rec, &cfg, 0..0, GapLdv::Recorded);
+    let gappy = run(&rec, &cfg, GAP, GapLdv::Recorded);
     let (a, b) = (
         clean.first_nav.unwrap(),
         gappy.first_nav.expect("never navigated"),
@@ -105,16 +111,29 @@ fn a_gap_at_rest_costs_only_its_samples() {
 fn a_gap_with_motion_or_with_the_rule_off_restarts_the_alignment() {
     let rec = simulate(&drives::short_drive(30.0, 30.0), &SimConfig::paper(5));
     // The LDV sees the vehicle move during the gap.
-    let moved = run(&rec, &config(""), GAP, Some(1.0));
+    let moved = run(&rec, &config(""), GAP, GapLdv::Speed(1.0));
     assert_eq!(moved.f.counters.gaps_at_rest, 0);
     assert_eq!(moved.f.counters.resets, 1);
-    assert!(moved.first_nav.is_none(), "navigating after an unseen move");
+    assert!(
+        moved.first_nav.is_none(),
+        "navigating after a move during the gap"
+    );
+    // Nobody watching: the LDV's readings of the gap lost too.
+    let blind = run(&rec, &config(""), GAP, GapLdv::Lost);
+    assert_eq!(
+        (blind.f.counters.gaps_at_rest, blind.f.counters.resets),
+        (0, 1)
+    );
+    assert!(
+        blind.first_nav.is_none(),
+        "navigating after an unwatched gap"
+    );
     // The rule switched off.
     let off = run(
         &rec,
         &config("[timing]\nmax_gap_at_rest_ms = 0.0\n"),
         GAP,
-        None,
+        GapLdv::Recorded,
     );
     assert_eq!((off.f.counters.gaps_at_rest, off.f.counters.resets), (0, 1));
     assert!(off.first_nav.is_none());
@@ -123,7 +142,7 @@ fn a_gap_with_motion_or_with_the_rule_off_restarts_the_alignment() {
         &rec,
         &config("[timing]\nmax_gap_at_rest_ms = 1500.0\n"),
         GAP,
-        None,
+        GapLdv::Recorded,
     );
     assert_eq!(
         (long.f.counters.gaps_at_rest, long.f.counters.resets),
