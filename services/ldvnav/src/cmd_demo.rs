@@ -46,7 +46,7 @@ pub fn fusiond_toml(cfg: &SimConfig, static_s: f64, calibration: &Path) -> Strin
 }
 
 /// Wall time a replay's subscriber buffers ride out, s.
-const REPLAY_STALL_S: f64 = 0.2;
+const REPLAY_STALL_S: f64 = 0.5;
 
 /// Subscriber buffer for a replay at `speed` of an IMU at `imu_hz`: at
 /// least the live default, enough for [`REPLAY_STALL_S`] of wall time.
@@ -116,7 +116,7 @@ pub fn run(a: &Args) -> Result<()> {
         duration_s / a.speed
     );
     // Subscriber buffers that hold REPLAY_STALL_S of IMU samples at this
-    // pace (2000 at 50x, 10 kHz): a VM stalling fusiond for tens of ms
+    // pace (5000 at 50x, 10 kHz): a VM stalling fusiond for a few 100 ms
     // must not cost the drive. Live, 400 (2 s at 200 Hz).
     let buffer = replay_buffer(a.speed, cfg.imu_rate_hz);
     sys.set_env("LDVNAV_IPC_BUFFER", &buffer.to_string());
