@@ -17,7 +17,9 @@ use nav_core::stationary::{StationaryConfig, StationaryDetector};
 use nav_core::{ImuIncrement, Phase, Vec3};
 use std::collections::VecDeque;
 
+mod gaps;
 mod query;
+use gaps::{LdvWitness, REST_SPEED_MPS};
 use query::add_counters;
 
 /// A message to publish (sequence number and publication time still to fill).
@@ -255,17 +257,6 @@ impl Fusion {
         self.last_pushed_us = None;
     }
 
-    /// A static alignment is under way and the vehicle is seen at rest
-    /// through the IMU gap (from_us, to_us]: by the detector, and by LDV
-    /// readings that cover the gap, every one of them at rest.
-    fn at_rest_through(&self, from_us: i64, to_us: i64) -> bool {
-        self.nav
-            .as_ref()
-            .is_some_and(|n| n.phase() != Phase::Navigating)
-            && self.det.is_stationary()
-            && self.witness.saw_rest_through(from_us, to_us)
-    }
-
     fn step_imu(&mut self, x: &ImuIn) {
         let s = &x.s;
         let mut inc = ImuIncrement {
@@ -274,37 +265,7 @@ impl Fusion {
             d_theta_b: Vec3::from(s.d_theta_rad),
             d_v_b: Vec3::from(s.d_v_mps),
         };
-        let mut flags = 0;
-        if let Some(last) = self.last_pushed_us {
-            let gap_s = (x.t_us - last) as f64 * 1e-6;
-            if gap_s > 1.5 * s.dt_s {
-                if gap_s <= self.cfg.timing.max_bridge_ms * 1e-3 {
-                    // Constant rate over the gap (docs/services.md, "Gaps").
-                    let k = gap_s / s.dt_s;
-                    inc.dt_s = gap_s;
-                    inc.d_theta_b *= k;
-                    inc.d_v_b *= k;
-                    flags |= nav_flags::AFTER_IMU_GAP;
-                    self.counters.bridged += 1;
-                } else if gap_s <= self.cfg.timing.max_gap_at_rest_ms * 1e-3
-                    && self.at_rest_through(last, x.t_us)
-                {
-                    // At rest the alignment averages specific force and
-                    // Earth rate: a gap only means fewer samples. The sample
-                    // keeps its own interval (docs/services.md, "Gaps").
-                    tracing::warn!(
-                        gap_s,
-                        "IMU gap during the static alignment: samples lost, alignment goes on"
-                    );
-                    flags |= nav_flags::AFTER_IMU_GAP;
-                    self.counters.gaps_at_rest += 1;
-                } else {
-                    tracing::warn!(gap_s, "IMU gap too long to bridge: navigation restarts");
-                    self.counters.resets += 1;
-                    self.reset();
-                }
-            }
-        }
+        let mut flags = self.handle_gap(x, &mut inc);
         self.last_pushed_us = Some(x.t_us);
         self.witness = LdvWitness::default();
         let aligning = self
@@ -429,52 +390,6 @@ impl Fusion {
     /// Next message to publish.
     pub fn pop_output(&mut self) -> Option<Out> {
         self.out.pop_front()
-    }
-}
-
-/// Fastest LDV speed that still counts as at rest before the alignment, m/s.
-const REST_SPEED_MPS: f64 = 0.05;
-
-/// Longest stretch of an IMU gap without an LDV reading that still counts
-/// as watched, µs (10 LDV intervals at 100 Hz).
-const WITNESS_STEP_US: i64 = 100_000;
-
-/// The LDV readings received since the last IMU epoch: their device-time
-/// span, the longest step between them and the fastest speed.
-#[derive(Debug, Clone, Copy, Default)]
-struct LdvWitness {
-    first_us: Option<i64>,
-    last_us: i64,
-    max_step_us: i64,
-    peak_mps: f64,
-}
-
-impl LdvWitness {
-    fn push(&mut self, t_us: i64, speed_mps: f64) {
-        match self.first_us {
-            None => {
-                self.first_us = Some(t_us);
-                self.last_us = t_us;
-            }
-            Some(f) => {
-                // Out of order, a reading only narrows a step it falls in;
-                // counting it as none is on the safe side.
-                self.max_step_us = self.max_step_us.max(t_us - self.last_us);
-                self.first_us = Some(f.min(t_us));
-                self.last_us = self.last_us.max(t_us);
-            }
-        }
-        self.peak_mps = self.peak_mps.max(speed_mps.abs());
-    }
-
-    /// Readings all at rest, from within WITNESS_STEP_US of `from_us` to
-    /// within it of `to_us`, no step between them longer than that.
-    fn saw_rest_through(&self, from_us: i64, to_us: i64) -> bool {
-        self.first_us
-            .is_some_and(|f| f - from_us <= WITNESS_STEP_US)
-            && to_us - self.last_us <= WITNESS_STEP_US
-            && self.max_step_us <= WITNESS_STEP_US
-            && self.peak_mps <= REST_SPEED_MPS
     }
 }
 
