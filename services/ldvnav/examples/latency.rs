@@ -13,7 +13,6 @@ use driver_common::{
     attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
     Wakeable,
 };
-use ldvnav::pipeline::{Bins, System};
 use ldvnav::replay::DriveReplay;
 use ldvnav_types::{service, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
 use nav_sim::{drives, simulate, SimConfig};
@@ -83,10 +82,9 @@ fn main() -> anyhow::Result<()> {
         &drives::straight_drive(60.0, (secs - 80.0).max(10.0), 30.0),
         &cfg,
     );
-    let prefix = format!("ldvlat{}_", std::process::id());
-    let mut sys = System::new(Bins::locate()?, &dir.path().join("p"), &prefix)?;
+    let (mut sys, cd, cap) = ldvnav::replay::bench_system(dir.path(), "ldvlat", &rec)?;
+    let prefix = sys.prefix().to_string();
     let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
-    let (cd, cap) = ldvnav::replay::encode_recording(&mut sys, dir.path(), &rec)?;
     let conf = dir.path().join("f.toml");
     std::fs::write(
         &conf,

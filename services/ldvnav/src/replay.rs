@@ -81,6 +81,21 @@ impl DriveReplay {
     }
 }
 
+/// A system of this build's binaries under `dir` with its own iceoryx2
+/// prefix (`tag` + this process id), and `rec` encoded for its drivers:
+/// the start of every bench binary. Returns the system, the candump log
+/// and the serial capture.
+pub fn bench_system(
+    dir: &std::path::Path,
+    tag: &str,
+    rec: &nav_sim::Recording,
+) -> Result<(System, PathBuf, PathBuf)> {
+    let prefix = format!("{tag}{}_", std::process::id());
+    let mut sys = System::new(crate::pipeline::Bins::locate()?, &dir.join("p"), &prefix)?;
+    let (cd, cap) = encode_recording(&mut sys, dir, rec)?;
+    Ok((sys, cd, cap))
+}
+
 /// Write a simulated recording as the project's CSV files in `dir` and turn
 /// them into the wire formats with the drivers' own encoders (as processes
 /// of `sys`): returns the candump log and the serial capture.

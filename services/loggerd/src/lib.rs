@@ -8,6 +8,22 @@
 #![forbid(unsafe_code)]
 
 pub mod export;
+
+/// A batch is cut short so that no stream brings more samples than this
+/// into it (a quarter of a subscriber's default 400-sample buffer).
+pub const BATCH_SAMPLES: f64 = 100.0;
+
+/// The next batch after `most` samples of the busiest stream came in
+/// `since`: `max_batch`, shortened so that at that rate it brings at most
+/// [`BATCH_SAMPLES`] of one stream.
+pub fn next_batch(most: u64, since: Duration, max_batch: Duration) -> Duration {
+    let rate = most as f64 / since.as_secs_f64().max(1e-6);
+    if rate > 0.0 {
+        max_batch.min(Duration::from_secs_f64(BATCH_SAMPLES / rate))
+    } else {
+        max_batch
+    }
+}
 use ldvnav_log::{Header, LogError, LogWriter, Record};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -173,5 +189,21 @@ impl RotatingLog {
     /// The current file.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+}
+
+#[cfg(test)]
+mod batch_tests {
+    use super::*;
+
+    #[test]
+    fn a_fast_stream_shortens_the_batch() {
+        let max = Duration::from_millis(100);
+        // Idle or slow (1x, 200 Hz: 20 samples in 100 ms): the whole batch.
+        assert_eq!(next_batch(0, max, max), max);
+        assert_eq!(next_batch(20, max, max), max);
+        // 50x (10 kHz): 100 samples take 10 ms.
+        let b = next_batch(1000, max, max);
+        assert!((b.as_secs_f64() - 0.010).abs() < 1e-9, "{b:?}");
     }
 }

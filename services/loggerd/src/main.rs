@@ -45,10 +45,6 @@ struct Cli {
     rotate_s: u64,
 }
 
-/// A batch is cut short so that no stream brings more samples than this
-/// into it (a quarter of a subscriber's buffer).
-const BATCH_SAMPLES: f64 = 100.0;
-
 /// One subscribed service.
 trait Tap: Wakeable {
     /// Write what is waiting; returns records written.
@@ -206,16 +202,10 @@ fn run(cli: &Cli) -> Result<()> {
         for t in &taps {
             most = most.max(t.drain(&mut log)?);
         }
-        // The next batch at the rate just seen: at most BATCH_SAMPLES of the
-        // busiest stream.
+        // The next batch at the rate just seen.
         let now = Instant::now();
-        let rate = most as f64 / (now - last).as_secs_f64().max(1e-6);
+        let batch = loggerd::next_batch(most, now - last, max_batch);
         last = now;
-        let batch = if rate > 0.0 {
-            max_batch.min(Duration::from_secs_f64(BATCH_SAMPLES / rate))
-        } else {
-            max_batch
-        };
         log.maintain(monotonic_ns())?;
         sd.ping();
         // Let a batch collect; SIGTERM / SIGINT ends the wait early.

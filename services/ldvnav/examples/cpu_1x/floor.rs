@@ -9,7 +9,7 @@
 //!   (no listener: polled), per LDV sample one `velocity` message (notified);
 //! - `dr`: woken by `velocity`, drains `imu` and `nav` without listeners;
 //! - `log`: woken by the raw streams, then collects for loggerd's batch
-//!   (same rule: at most 100 samples of a stream) and drains all four.
+//!   (`loggerd::next_batch`, its own rule) and drains all four.
 //!
 //! What the real pipeline costs above this, on the same machine in the same
 //! run, is the services' own work; the floor itself is this VM's price of
@@ -33,9 +33,8 @@ const EV: [&str; 4] = [
 ];
 /// The roles, in the order of the services they stand in for.
 pub const ROLES: [&str; 5] = ["imu", "ldv", "fusion", "dr", "log"];
-/// loggerd's default batch and its per-stream cap.
+/// loggerd's default batch (its rule: `loggerd::next_batch`).
 const BATCH: Duration = Duration::from_millis(100);
-const BATCH_SAMPLES: f64 = 100.0;
 
 fn msg(seq: u64) -> ImuSample {
     ImuSample {
@@ -145,13 +144,8 @@ pub fn run(role: &str, prefix: &str, secs: f64) -> anyhow::Result<()> {
                     most = most.max(k);
                 }
                 let now = Instant::now();
-                let rate = most as f64 / (now - last).as_secs_f64().max(1e-6);
+                let batch = loggerd::next_batch(most, now - last, BATCH);
                 last = now;
-                let batch = if rate > 0.0 {
-                    BATCH.min(Duration::from_secs_f64(BATCH_SAMPLES / rate))
-                } else {
-                    BATCH
-                };
                 if me.wait(batch).is_err() {
                     break;
                 }

@@ -10,7 +10,6 @@
 //! (defaults 60 and 30).
 mod floor;
 
-use ldvnav::pipeline::{Bins, System};
 use ldvnav::replay::DriveReplay;
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Duration;
@@ -57,10 +56,8 @@ fn main() -> anyhow::Result<()> {
     let rec = simulate(&drives::short_drive(40.0, 30.0), &cfg);
     let drive_s = rec.imu.len() as f64 / 200.0;
     anyhow::ensure!(drive_s > 45.0 + window, "window longer than the drive");
-    let prefix = format!("ldvcpu{}_", std::process::id());
-    let mut sys = System::new(Bins::locate()?, &dir.path().join("p"), &prefix)?;
+    let (mut sys, cd, cap) = ldvnav::replay::bench_system(dir.path(), "ldvcpu", &rec)?;
     let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
-    let (cd, cap) = ldvnav::replay::encode_recording(&mut sys, dir.path(), &rec)?;
     let conf = dir.path().join("f.toml");
     std::fs::write(
         &conf,
