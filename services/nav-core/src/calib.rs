@@ -54,9 +54,30 @@ pub struct LdvCalibration {
     pub slip: f64,
     /// Body pitch against the road per forward acceleration, rad per m/s^2.
     pub pitch_c: f64,
+    /// Slip lag term `k tau`, rad s per m/s^2 (L.3a).
+    pub slip_lag: f64,
+    /// Pitch lag term `c_p tau_p`, rad s per m/s^2 (L.3a).
+    pub pitch_lag: f64,
+    /// Roll axis below O_g, m (L.3a).
+    pub roll_axis: f64,
+    /// Pitch centre ahead of O_g, m (L.3a).
+    pub pitch_centre: f64,
 }
 
 impl LdvCalibration {
+    /// The car states in [`crate::idx::CAR`] order: slip, pitch compliance,
+    /// slip lag, roll axis, pitch centre, pitch lag.
+    pub fn car_array(&self) -> [f64; 6] {
+        [
+            self.slip,
+            self.pitch_c,
+            self.slip_lag,
+            self.roll_axis,
+            self.pitch_centre,
+            self.pitch_lag,
+        ]
+    }
+
     /// The 8 paper parameters in state order `[phi_x, phi_z, dk, l_bg(3), l_mg_x, l_mg_z]`.
     pub fn as_array(&self) -> [f64; 8] {
         [
@@ -74,10 +95,15 @@ impl LdvCalibration {
     /// All finite.
     pub fn is_finite(&self) -> bool {
         self.as_array().iter().all(|x| x.is_finite())
-            && self.slip.is_finite()
-            && self.pitch_c.is_finite()
+            && self.car_array().iter().all(|x| x.is_finite())
     }
 }
+
+/// Prior of the roll-axis depth below O_g (mean, 1 sigma), m: passenger
+/// cars put it 0.0-0.5 m below the rear-axle centre (docs/ldv-filter.md,
+/// "The car states"). It is only seen together with `l_bg_z`, so this prior
+/// is what the vertical lever arms' sigma honestly rests on.
+pub const ROLL_AXIS_PRIOR: (f64, f64) = (0.25, 0.15);
 
 /// 1-sigma of the prior of each calibration parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,6 +118,15 @@ pub struct CalibrationSigma {
     pub slip: f64,
     /// Pitch compliance, rad per m/s^2 (used only when that state is on).
     pub pitch_c: f64,
+    /// Slip lag `k tau`, rad s per m/s^2 (car states).
+    pub slip_lag: f64,
+    /// Pitch lag `c_p tau_p`, rad s per m/s^2 (car states).
+    pub pitch_lag: f64,
+    /// Roll axis depth below O_g, m (car states): the spread of real cars,
+    /// so that the vertical lever arms it confounds stay honest.
+    pub roll_axis: f64,
+    /// Pitch centre ahead of O_g, m (car states).
+    pub pitch_centre: f64,
 }
 
 impl Default for CalibrationSigma {
@@ -102,6 +137,10 @@ impl Default for CalibrationSigma {
             lever: 1.0,
             slip: 0.5f64.to_radians(),
             pitch_c: 1.0f64.to_radians(),
+            slip_lag: 5e-3,
+            pitch_lag: 5e-3,
+            roll_axis: ROLL_AXIS_PRIOR.1,
+            pitch_centre: 2.0,
         }
     }
 }

@@ -126,6 +126,8 @@ impl DeadReckoner {
                         w_ie_n: w_ie,
                         reading_mps: y,
                         accel_fwd_mps2: 0.0,
+                        accel_lat_rate_mps3: 0.0,
+                        accel_fwd_rate_mps3: 0.0,
                     },
                     &self.cal,
                     &self.opt,

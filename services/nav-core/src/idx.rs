@@ -44,10 +44,21 @@ pub const SLIP: usize = 23;
 /// Optional suspension state: body pitch against the road per forward
 /// acceleration (rad per m/s^2).
 pub const PITCH_C: usize = 24;
+/// Car state: slip lag `k tau` (rad s per m/s^2), eq. (L.3a).
+pub const SLIP_LAG: usize = 25;
+/// Car state: roll axis below O_g (m), eq. (L.3a).
+pub const ROLL_AXIS: usize = 26;
+/// Car state: pitch centre ahead of O_g (m), eq. (L.3a).
+pub const PITCH_CTR: usize = 27;
+/// Car state: pitch lag `c_p tau_p` (rad s per m/s^2), eq. (L.3a).
+pub const PITCH_LAG: usize = 28;
 /// Total number of states of the calibration filter: the paper's 23 plus the
-/// optional slip and pitch-compliance states (an option that is off keeps
-/// zero variance and no H entries, so the filter is then the paper's 23-state one).
-pub const N: usize = 25;
+/// six car states (an option that is off keeps zero variance and no H
+/// entries, so the filter is then the paper's 23-state one).
+pub const N: usize = 29;
+/// The car states (slip, pitch compliance, slip lag, roll axis, pitch
+/// centre, pitch lag), [`crate::calib::LdvCalibration::car_array`] order.
+pub const CAR: Range<usize> = 23..29;
 /// The 8 calibration states of the paper, in its order.
 pub const CAL: Range<usize> = 15..23;
 /// Number of paper calibration states.

@@ -13,22 +13,26 @@ pub struct Kf<const N: usize> {
 
 /// Outcome of one measurement update.
 #[derive(Debug, Clone, Copy)]
-pub struct UpdateOutcome<const N: usize> {
+pub struct UpdateOutcome<const N: usize, const M: usize = 3> {
     /// Estimated error state (to be fed back and then reset to zero).
     pub dx: SVector<f64, N>,
     /// Normalised innovation squared `r^T S^-1 r`.
     pub nis: f64,
+    /// Innovation covariance `S = H P H^T + R` before the update.
+    pub s: SMatrix<f64, M, M>,
 }
 
 /// Outcome of [`Kf::update_gated`].
 #[derive(Debug, Clone, Copy)]
-pub enum Gated<const N: usize> {
+pub enum Gated<const N: usize, const M: usize = 3> {
     /// Applied.
-    Updated(UpdateOutcome<N>),
+    Updated(UpdateOutcome<N, M>),
     /// Failed the gate (or its NIS is NaN); nothing changed.
     Rejected {
         /// Its NIS.
         nis: f64,
+        /// Its innovation covariance.
+        s: SMatrix<f64, M, M>,
     },
     /// `S` singular; nothing changed.
     Singular,
@@ -65,7 +69,7 @@ impl<const N: usize> Kf<N> {
         z: &SVector<f64, M>,
         h: &SMatrix<f64, M, N>,
         r: &SMatrix<f64, M, M>,
-    ) -> Option<UpdateOutcome<N>> {
+    ) -> Option<UpdateOutcome<N, M>> {
         let pht = self.p * h.transpose();
         let s = h * pht + r;
         let s_inv = s.try_inverse()?;
@@ -75,7 +79,7 @@ impl<const N: usize> Kf<N> {
         let ikh = SMatrix::<f64, N, N>::identity() - k * h;
         self.p = ikh * self.p * ikh.transpose() + k * r * k.transpose(); // eq. (K.4)
         self.symmetrise();
-        Some(UpdateOutcome { dx, nis })
+        Some(UpdateOutcome { dx, nis, s })
     }
 
     /// The LDV filter's update: NIS gate and Joseph form in one pass, at
@@ -90,7 +94,7 @@ impl<const N: usize> Kf<N> {
         h: &SMatrix<f64, M, N>,
         r: &SMatrix<f64, M, M>,
         gate: f64,
-    ) -> Gated<N> {
+    ) -> Gated<N, M> {
         self.update_gated_leading::<M, N>(z, h, r, gate)
     }
 
@@ -103,7 +107,7 @@ impl<const N: usize> Kf<N> {
         h: &SMatrix<f64, M, N>,
         r: &SMatrix<f64, M, M>,
         gate: f64,
-    ) -> Gated<N> {
+    ) -> Gated<N, M> {
         let n = NA;
         debug_assert!(n <= N);
         debug_assert!(
@@ -137,7 +141,7 @@ impl<const N: usize> Kf<N> {
         let nis = (z.transpose() * s_inv * z)[(0, 0)];
         // A NaN NIS fails the gate too.
         if nis.is_nan() || nis > gate {
-            return Gated::Rejected { nis };
+            return Gated::Rejected { nis, s };
         }
         let k = ut * s_inv; // eq. (K.2)
         let dx = k * z; // eq. (K.3)
@@ -168,7 +172,7 @@ impl<const N: usize> Kf<N> {
                 ps[j + i * N] = ps[i + j * N];
             }
         }
-        Gated::Updated(UpdateOutcome { dx, nis })
+        Gated::Updated(UpdateOutcome { dx, nis, s })
     }
 
     /// Force exact symmetry (rounding in the products breaks it slightly).

@@ -6,6 +6,7 @@ use crate::idx::{self, at};
 use crate::kf::{Gated, Kf};
 use crate::ldv_meas::{HMat, MeasOptions};
 use crate::propagate::{self, PropWork};
+use crate::row_noise::{RowNoise, RowNoiseConfig};
 use crate::types::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
 
@@ -28,6 +29,9 @@ pub struct LdvFilterConfig {
     pub nhc_sigma_lat_mps: f64,
     /// Vertical NHC row noise, m/s.
     pub nhc_sigma_up_mps: f64,
+    /// Colour-aware row noise measured from the residuals (L.10a)-(L.10d);
+    /// the sigmas above are then the floors of the white part.
+    pub row_noise: RowNoiseConfig,
     /// NIS gate (chi-square, 3 dof); 16.27 = 99.9 %.
     pub gate_nis: f64,
     /// No LDV/NHC update below this speed, m/s.
@@ -48,6 +52,26 @@ pub struct LdvFilterConfig {
     pub converged_sigma: [f64; 8],
 }
 
+impl LdvFilterConfig {
+    /// The paper's 23-state filter: carrier-centre model, no car states,
+    /// white row noise as configured (`--model paper`).
+    pub fn paper() -> Self {
+        let mut c = Self::default();
+        c.meas.slip_state = false;
+        c.meas.pitch_state = false;
+        c.meas.car_states = false;
+        c.row_noise.enabled = false;
+        c.prior.roll_axis = 0.0;
+        c
+    }
+
+    /// Whether any car state (beyond the paper's 23) is in use.
+    pub fn any_car_state(&self) -> bool {
+        let m = &self.meas;
+        m.model == LdvModelKind::CarrierCentre && (m.slip_state || m.pitch_state || m.car_states)
+    }
+}
+
 impl Default for LdvFilterConfig {
     fn default() -> Self {
         // Converged = 1 sigma below half the accuracy target (0.005 deg,
@@ -58,17 +82,22 @@ impl Default for LdvFilterConfig {
             meas: MeasOptions {
                 model: LdvModelKind::CarrierCentre,
                 exact_rotation: true,
-                slip_state: false,
-                pitch_state: false,
+                slip_state: true,
+                pitch_state: true,
+                car_states: true,
             },
             ldv_sigma_frac: 1e-3,
             ldv_sigma_floor_mps: 2e-3,
             nhc_sigma_lat_mps: 0.02,
             nhc_sigma_up_mps: 0.02,
+            row_noise: RowNoiseConfig::default(),
             gate_nis: 16.27,
             min_speed_mps: 0.5,
             zupt_sigma_mps: 2e-3,
-            prior: LdvCalibration::default(),
+            prior: LdvCalibration {
+                roll_axis: crate::calib::ROLL_AXIS_PRIOR.0,
+                ..LdvCalibration::default()
+            },
             prior_sigma: CalibrationSigma::default(),
             prior_cov: None,
             noise: ImuNoise::navigation_grade(),
@@ -136,6 +165,8 @@ pub struct LdvFilter {
     pending: Option<(Gdyn, f64)>,
     /// Scratch of the covariance propagation.
     work: PropWork,
+    /// Measured row noise (L.10a)-(L.10d).
+    pub noise: RowNoise,
 }
 
 impl LdvFilter {
@@ -160,6 +191,12 @@ impl LdvFilter {
             if cfg.meas.pitch_state {
                 set(idx::PITCH_C, s.pitch_c);
             }
+            if cfg.meas.car_states {
+                set(idx::SLIP_LAG, s.slip_lag);
+                set(idx::ROLL_AXIS, s.roll_axis);
+                set(idx::PITCH_CTR, s.pitch_centre);
+                set(idx::PITCH_LAG, s.pitch_lag);
+            }
         }
         if let Some(c) = &cfg.prior_cov {
             p.fixed_view_mut::<{ idx::N_CAL }, { idx::N_CAL }>(idx::CAL.start, idx::CAL.start)
@@ -171,13 +208,21 @@ impl LdvFilter {
             cfg,
             counters: LdvCounters::default(),
             qc_diag: error_model::q_continuous(&cfg.noise).diagonal(),
-            n_active: if cfg.meas.slip_state || cfg.meas.pitch_state {
+            n_active: if cfg.any_car_state() {
                 idx::N
             } else {
                 idx::SLIP
             },
             pending: None,
             work: PropWork::default(),
+            noise: RowNoise::new(
+                cfg.row_noise,
+                [
+                    cfg.nhc_sigma_lat_mps,
+                    cfg.ldv_sigma_floor_mps,
+                    cfg.nhc_sigma_up_mps,
+                ],
+            ),
         }
     }
 
@@ -223,20 +268,31 @@ impl LdvFilter {
         propagate::propagate_dense(&mut self.kf.p, phi, qd);
     }
 
-    /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to feed back.
-    pub fn update(&mut self, z: &Vec3, h: &HMat, r: &Mat3) -> (Option<XVec>, LdvOutcome) {
+    /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to
+    /// feed back, the outcome and the innovation covariance `S` (n axes;
+    /// None when singular).
+    pub fn update(
+        &mut self,
+        z: &Vec3,
+        h: &HMat,
+        r: &Mat3,
+    ) -> (Option<XVec>, LdvOutcome, Option<Mat3>) {
         self.complete_propagation();
         match self.gated(z, h, r, self.cfg.gate_nis) {
             Gated::Updated(out) => {
                 self.counters.updates += 1;
                 self.apply_cal(&out.dx);
-                (Some(out.dx), LdvOutcome::Updated { nis: out.nis })
+                (
+                    Some(out.dx),
+                    LdvOutcome::Updated { nis: out.nis },
+                    Some(out.s),
+                )
             }
-            Gated::Rejected { nis } => {
+            Gated::Rejected { nis, s } => {
                 self.counters.rejected += 1;
-                (None, LdvOutcome::Gated { nis })
+                (None, LdvOutcome::Gated { nis }, Some(s))
             }
-            Gated::Singular => (None, LdvOutcome::Gated { nis: f64::INFINITY }),
+            Gated::Singular => (None, LdvOutcome::Gated { nis: f64::INFINITY }, None),
         }
     }
 
@@ -276,6 +332,10 @@ impl LdvFilter {
         c.l_mg_z += dx[idx::L_MG_Z];
         c.slip += dx[idx::SLIP];
         c.pitch_c += dx[idx::PITCH_C];
+        c.slip_lag += dx[idx::SLIP_LAG];
+        c.roll_axis += dx[idx::ROLL_AXIS];
+        c.pitch_centre += dx[idx::PITCH_CTR];
+        c.pitch_lag += dx[idx::PITCH_LAG];
     }
 
     /// Full covariance at the latest epoch (completes a waiting propagation).
@@ -298,14 +358,12 @@ impl LdvFilter {
         std::array::from_fn(|i| c[(i, i)].max(0.0).sqrt())
     }
 
-    /// 1-sigma of the slip state.
-    pub fn sigma_slip(&self) -> f64 {
-        self.kf.p[(idx::SLIP, idx::SLIP)].max(0.0).sqrt()
-    }
-
-    /// 1-sigma of the pitch-compliance state.
-    pub fn sigma_pitch_c(&self) -> f64 {
-        self.kf.p[(idx::PITCH_C, idx::PITCH_C)].max(0.0).sqrt()
+    /// 1-sigma of the car states ([`idx::CAR`] order; 0 for a state not in use).
+    pub fn sigma_car(&self) -> [f64; 6] {
+        std::array::from_fn(|i| {
+            let k = idx::CAR.start + i;
+            self.kf.p[(k, k)].max(0.0).sqrt()
+        })
     }
 
     /// Whether calibration state `i` (0..8, [`idx::CAL`] order) is part of the model.

@@ -26,6 +26,9 @@ pub struct MeasOptions {
     pub slip_state: bool,
     /// Estimate the suspension pitch compliance (state [`idx::PITCH_C`]).
     pub pitch_state: bool,
+    /// Estimate the car states of eq. (L.3a): slip and pitch lags, roll axis,
+    /// pitch centre ([`idx::SLIP_LAG`]..=[`idx::PITCH_LAG`]).
+    pub car_states: bool,
 }
 
 /// Inputs at the LDV sample time.
@@ -43,6 +46,11 @@ pub struct MeasInput {
     pub reading_mps: f64,
     /// Forward acceleration of the car (m axes), m/s^2; used by the pitch-compliance state.
     pub accel_fwd_mps2: f64,
+    /// Rate of the lateral acceleration `d(v w_z)/dt`, m/s^3 (smoothed, an
+    /// input: no error state), for the slip lag of (L.3a).
+    pub accel_lat_rate_mps3: f64,
+    /// Rate of the forward acceleration, m/s^3 (smoothed input), for the pitch lag.
+    pub accel_fwd_rate_mps3: f64,
 }
 
 /// Prediction, residual and Jacobian.
@@ -119,14 +127,30 @@ pub fn measure_with(
             let v = y / sf - (w[2] * lx - w[0] * lz);
             let s = if opt.slip_state { cal.slip } else { 0.0 };
             let cp = if opt.pitch_state { cal.pitch_c } else { 0.0 };
-            let af = inp.accel_fwd_mps2;
-            // (L.3): velocity of O_g (NHC, optional slip and suspension pitch)
-            // plus the lever arm to O_b.
-            let u = Vec3::new(s * v * v * w[2], v, -cp * v * af) + w.cross(&cal.l_bg_m);
-            let a = Vec3::new(2.0 * s * v * w[2], 1.0, -cp * af);
+            let (sl, pl, hr, dp) = if opt.car_states {
+                (cal.slip_lag, cal.pitch_lag, cal.roll_axis, cal.pitch_centre)
+            } else {
+                (0.0, 0.0, 0.0, 0.0)
+            };
+            let (af, daf, dal) = (
+                inp.accel_fwd_mps2,
+                inp.accel_fwd_rate_mps3,
+                inp.accel_lat_rate_mps3,
+            );
+            // (L.3), (L.3a): velocity of O_g (NHC; slip with its lag, roll
+            // about the roll axis, suspension pitch with its lag and about
+            // the pitch centre) plus the lever arm to O_b.
+            let u = Vec3::new(
+                s * v * v * w[2] - sl * v * dal + hr * w[1],
+                v,
+                -cp * v * af + pl * v * daf - dp * w[0],
+            ) + w.cross(&cal.l_bg_m);
+            let a = Vec3::new(2.0 * s * v * w[2] - sl * dal, 1.0, -cp * af + pl * daf);
             let dv_dw = nalgebra::RowVector3::new(lz, 0.0, -lx);
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
             g_w[(0, 2)] += s * v * v;
+            g_w[(0, 1)] += hr;
+            g_w[(2, 0)] -= dp;
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(c_nm * skew(&w)));
             h.set_column(idx::L_MG_X, &(c_nm * a * (-w[2])));
@@ -136,6 +160,13 @@ pub fn measure_with(
             }
             if opt.pitch_state {
                 h.set_column(idx::PITCH_C, &(c_nm * Vec3::new(0.0, 0.0, -v * af)));
+            }
+            if opt.car_states {
+                let col = |x: f64, z: f64| c_nm * Vec3::new(x, 0.0, z);
+                h.set_column(idx::SLIP_LAG, &col(-v * dal, 0.0));
+                h.set_column(idx::ROLL_AXIS, &col(w[1], 0.0));
+                h.set_column(idx::PITCH_CTR, &col(0.0, -w[0]));
+                h.set_column(idx::PITCH_LAG, &col(0.0, v * daf));
             }
             (u, v, a, g_w)
         }

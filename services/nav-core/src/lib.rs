@@ -34,6 +34,7 @@
 //! `nabla` accelerometer bias (m/s^2, b axes). The layout lives in [`idx`].
 #![forbid(unsafe_code)]
 
+mod aiding;
 pub mod align;
 pub mod calib;
 pub mod dr;
@@ -51,6 +52,7 @@ pub mod mech;
 pub mod navigator;
 pub mod propagate;
 pub mod rotation;
+pub mod row_noise;
 pub mod small_rotation;
 pub mod stationary;
 pub mod types;

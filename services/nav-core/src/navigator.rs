@@ -6,18 +6,15 @@
 //! used at the first IMU epoch `t_k >= t_l` with the SINS velocity, attitude
 //! and rate interpolated to `t_l` (L.15); one that arrives before that epoch
 //! waits in a fixed queue; one older than the previous epoch is late and dropped.
-use crate::align::{self, feedback};
+use crate::aiding::{Aided, SmoothRate};
+use crate::align;
 use crate::calib::LdvCalibration;
-use crate::earth;
 use crate::error::NavError;
 use crate::error_model;
-use crate::idx;
 use crate::ins::{check_imu, Ins, InsConfig, Phase};
-use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvFilterConfig, LdvOutcome, XVec};
-use crate::ldv_meas::{measure_with, misalignment, r_n, MeasInput};
-use crate::mech::Strapdown;
+use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvFilterConfig, LdvOutcome};
 use crate::rotation::{euler_from_c_nb, Euler};
-use crate::small_rotation::slerp;
+use crate::row_noise::RowNoiseReport;
 use crate::stationary::{StationaryConfig, StationaryDetector};
 use crate::types::{ImuIncrement, NavState, Vec3};
 
@@ -71,10 +68,9 @@ pub struct NavigatorState {
     pub cal: LdvCalibration,
     /// 1-sigma of the 8 calibration states.
     pub cal_sigma: [f64; 8],
-    /// 1-sigma of the slip state.
-    pub slip_sigma: f64,
-    /// 1-sigma of the pitch-compliance state.
-    pub pitch_c_sigma: f64,
+    /// 1-sigma of the car states (`idx::CAR` order: slip, pitch
+    /// compliance, slip lag, roll axis, pitch centre, pitch lag; 0 when off).
+    pub car_sigma: [f64; 6],
     /// Covariance of the 8 calibration states.
     pub cal_cov: Cov8,
     /// Converged flags.
@@ -85,25 +81,11 @@ pub struct NavigatorState {
     pub last_nis: f64,
     /// Latest compensated velocity.
     pub velocity: CompensatedVelocity,
+    /// The LDV/NHC rows' measured noise (L.10a)-(L.10d).
+    pub row_noise: RowNoiseReport,
 }
 
 const QUEUE: usize = 8;
-
-#[derive(Clone)]
-struct Aided {
-    sd: Strapdown,
-    filt: LdvFilter,
-    bias_g_b: Vec3,
-    bias_a_b: Vec3,
-    prev: NavState,
-    dt_s: f64,
-    w_prev_b: Vec3,
-    w_cur_b: Vec3,
-    v_prev_n: Vec3,
-    det: StationaryDetector<100>,
-    last_nis: f64,
-    velocity: CompensatedVelocity,
-}
 
 /// The navigator (`Clone`: a snapshot to replay from).
 #[derive(Clone)]
@@ -190,6 +172,8 @@ impl Navigator {
                     }),
                     last_nis: 0.0,
                     velocity: CompensatedVelocity::default(),
+                    lat_rate: SmoothRate::default(),
+                    fwd_rate: SmoothRate::default(),
                 });
                 self.queue = [None; QUEUE];
             }
@@ -235,7 +219,7 @@ impl Navigator {
             if l.t_s <= a.prev.t_s {
                 a.filt.counters.late += 1;
             } else {
-                Self::use_ldv(a, &l);
+                a.use_ldv(&l);
             }
         }
     }
@@ -261,7 +245,7 @@ impl Navigator {
                     prev_s: a.prev.t_s,
                 });
             }
-            return Ok(Self::use_ldv(a, l));
+            return Ok(a.use_ldv(l));
         }
         match self.queue.iter_mut().find(|q| q.is_none()) {
             Some(slot) => *slot = Some(*l),
@@ -279,99 +263,6 @@ impl Navigator {
             }
         }
         Ok(LdvOutcome::Queued)
-    }
-
-    /// Use an LDV sample with `prev.t_s < t_l <= current t_s`.
-    fn use_ldv(a: &mut Aided, l: &LdvSample) -> LdvOutcome {
-        let cur = *a.sd.state();
-        let span = (cur.t_s - a.prev.t_s).max(1e-9);
-        let alpha = ((l.t_s - a.prev.t_s) / span).clamp(0.0, 1.0);
-        // (L.15) interpolation to the LDV time.
-        let v_n = a.prev.v_n + alpha * (cur.v_n - a.prev.v_n);
-        let q = slerp(&a.prev.q_nb, &cur.q_nb, alpha);
-        let c_nb = q.to_rotation_matrix().into_inner();
-        let t_mid = cur.t_s - 0.5 * a.dt_s;
-        let w_ib_b = a.w_cur_b + (a.w_cur_b - a.w_prev_b) * ((l.t_s - t_mid) / a.dt_s);
-        let w_ie_n = earth::w_ie_n(cur.pos.lat_rad);
-        let w_eb_b = w_ib_b - c_nb.transpose() * w_ie_n;
-        // The settings used below (not the whole configuration: it holds a
-        // prior covariance and would be copied per reading).
-        let c = &a.filt.cfg;
-        let (meas, frac, floor, nhc_lat, nhc_up, min_speed, zupt_sigma) = (
-            c.meas,
-            c.ldv_sigma_frac,
-            c.ldv_sigma_floor_mps,
-            c.nhc_sigma_lat_mps,
-            c.nhc_sigma_up_mps,
-            c.min_speed_mps,
-            c.zupt_sigma_mps,
-        );
-        a.det.push_speed(l.speed_mps);
-        // The compensated velocity of every reading (also those not used in
-        // an update), with the calibration before this reading's update.
-        // Forward acceleration of the car over the last IMU interval (m axes).
-        let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
-        let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, meas.exact_rotation);
-        let c_nm = c_nb * mis[0];
-        let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
-        let m = measure_with(
-            &MeasInput {
-                c_nb,
-                v_n,
-                w_eb_b,
-                w_ie_n,
-                reading_mps: l.speed_mps,
-                accel_fwd_mps2,
-            },
-            &a.filt.cal,
-            &meas,
-            &mis,
-        );
-        let sig_fwd = (frac * l.speed_mps.abs() + floor) / (1.0 + a.filt.cal.dk);
-        a.velocity = CompensatedVelocity {
-            t_s: l.t_s,
-            speed_g_mps: m.speed_g_mps,
-            v_b_m: m.v_b_m,
-            v_b_n: m.c_nm * m.v_b_m,
-            sigma_speed_mps: sig_fwd,
-        };
-        let (dx, outcome) = if l.speed_mps.abs() < min_speed {
-            if a.det.is_stationary() {
-                // The residual motion a stationary verdict allows (|reading|
-                // up to the speed gate) is part of the ZUPT noise.
-                (
-                    a.filt.zupt(&v_n, zupt_sigma + l.speed_mps.abs()),
-                    LdvOutcome::Zupt,
-                )
-            } else {
-                a.filt.counters.slow += 1;
-                (None, LdvOutcome::Slow)
-            }
-        } else {
-            let r = r_n(&m.c_nm, nhc_lat, sig_fwd, nhc_up);
-            let (dx, out) = a.filt.update(&m.z, &m.h, &r);
-            if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
-                a.last_nis = nis;
-            }
-            (dx, out)
-        };
-        if let Some(dx) = dx {
-            Self::feedback_sins(a, &dx);
-        }
-        outcome
-    }
-
-    /// Closed-loop feedback of the SINS states (A.4), also applied to the
-    /// previous epoch kept for interpolation.
-    fn feedback_sins(a: &mut Aided, dx: &XVec) {
-        let dx15 = dx.fixed_rows::<{ idx::N_SINS }>(0).into_owned();
-        let s = feedback(a.sd.state(), &dx15);
-        a.sd.set_state(s);
-        a.prev = feedback(&a.prev, &dx15);
-        a.bias_g_b += dx.fixed_rows::<3>(idx::at(idx::BG));
-        a.bias_a_b += dx.fixed_rows::<3>(idx::at(idx::BA));
-        a.w_cur_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
-        a.w_prev_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
     }
 
     /// Current phase (cheaper than [`Navigator::state`]).
@@ -413,13 +304,13 @@ impl Navigator {
                     bias_a_b: st.bias_a_b,
                     cal: self.cfg.ldv.prior,
                     cal_sigma: [f64::NAN; 8],
-                    slip_sigma: f64::NAN,
-                    pitch_c_sigma: f64::NAN,
+                    car_sigma: [f64::NAN; 6],
                     cal_cov: Cov8::from_element(f64::NAN),
                     converged: [false; 8],
                     counters: LdvCounters::default(),
                     last_nis: f64::NAN,
                     velocity: CompensatedVelocity::default(),
+                    row_noise: RowNoiseReport::default(),
                 }
             }
             Some(a) => {
@@ -432,13 +323,13 @@ impl Navigator {
                     bias_a_b: a.bias_a_b,
                     cal: a.filt.cal,
                     cal_sigma: a.filt.sigma8(),
-                    slip_sigma: a.filt.sigma_slip(),
-                    pitch_c_sigma: a.filt.sigma_pitch_c(),
+                    car_sigma: a.filt.sigma_car(),
                     cal_cov: a.filt.cov8(),
                     converged: a.filt.converged8(),
                     counters: a.filt.counters,
                     last_nis: a.last_nis,
                     velocity: a.velocity,
+                    row_noise: a.filt.noise.report(),
                 }
             }
         }

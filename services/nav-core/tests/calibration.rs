@@ -57,9 +57,9 @@ fn slip_biases_l_bg_y_unless_the_slip_state_is_on() {
     println!(
         "with slip state: slip {:.4} +/- {:.4} deg per m/s^2 (true 0.2)",
         with.cal.slip.to_degrees(),
-        with.slip_sigma.to_degrees()
+        with.car_sigma[0].to_degrees()
     );
-    assert!((with.cal.slip - cfg.dynamics.slip_rad_per_mps2).abs() < 3.0 * with.slip_sigma);
+    assert!((with.cal.slip - cfg.dynamics.slip_rad_per_mps2).abs() < 3.0 * with.car_sigma[0]);
     all_pass(vec![judge("slip state on", &with, &t, 2.0)]);
 }
 
@@ -71,6 +71,7 @@ fn realistic_car_with_slip_suspension_dropouts_outliers_and_offset_clock() {
         pitch_rad_per_mps2: 0.3f64.to_radians(),
         heave_amp_m: 0.004,
         heave_freq_hz: 1.5,
+        ..VehicleDynamics::default()
     };
     cfg.ldv_faults = LdvFaults {
         first_dropout_s: 950.0,
@@ -93,7 +94,7 @@ fn realistic_car_with_slip_suspension_dropouts_outliers_and_offset_clock() {
         gated > 0.0015 * moving && gated < 0.004 * moving,
         "gated {gated} of {moving}"
     );
-    assert!((st.cal.pitch_c - cfg.dynamics.pitch_rad_per_mps2).abs() < 3.0 * st.pitch_c_sigma);
+    assert!((st.cal.pitch_c - cfg.dynamics.pitch_rad_per_mps2).abs() < 3.0 * st.car_sigma[1]);
     all_pass(vec![judge("realistic car", &st, &truth8(&cfg), 2.0)]);
 }
 
@@ -101,7 +102,7 @@ fn realistic_car_with_slip_suspension_dropouts_outliers_and_offset_clock() {
 fn traditional_model_is_biased_on_the_same_drive() {
     let cfg = SimConfig::paper(2);
     let rec = simulate(&drives::paper_drive(30.0), &cfg);
-    let mut trad = LdvFilterConfig::default();
+    let mut trad = LdvFilterConfig::paper();
     trad.meas.model = LdvModelKind::Traditional;
     let (c, t) = std::thread::scope(|s| {
         let a = s.spawn(|| run(&rec, 900.0, cc(false, false)));
@@ -159,7 +160,7 @@ fn straight_drive_leaves_lever_arms_unobserved() {
     let cfg = SimConfig::paper(5);
     let rec = simulate(&drives::straight_drive(900.0, 600.0, 30.0), &cfg);
     let st = run(&rec, 900.0, cc(false, false));
-    let s0 = LdvFilterConfig::default().prior_sigma.lever;
+    let s0 = LdvFilterConfig::paper().prior_sigma.lever;
     #[allow(clippy::needless_range_loop)] // i indexes three parallel arrays
     for i in 3..8 {
         println!(

@@ -3,11 +3,16 @@
 use nav_core::earth;
 use nav_core::mech::Strapdown;
 use nav_core::NavState;
-use nav_sim::{drives, simulate, ImuErrors, SimConfig};
+use nav_sim::{drives, simulate, ImuErrors, SimConfig, VehicleDynamics};
 
 fn run(profile: &nav_sim::profile::Profile) -> (f64, f64, f64) {
+    run_car(profile, VehicleDynamics::default())
+}
+
+fn run_car(profile: &nav_sim::profile::Profile, car: VehicleDynamics) -> (f64, f64, f64) {
     let mut cfg = SimConfig::paper(7);
     cfg.imu = ImuErrors::none();
+    cfg.dynamics = car;
     let rec = simulate(profile, &cfg);
     let t0 = &rec.truth[0];
     let mut sd = Strapdown::new(NavState {
@@ -45,4 +50,24 @@ fn free_inertial_40_min_paper_drive_error_free() {
     assert!(end_h < 0.05, "final horizontal error {end_h} m >= 0.05 m");
     assert!(max_h < 0.05, "max horizontal error {max_h} m");
     assert!(att < 1e-7, "attitude error {att} rad");
+}
+
+/// The realistic car (lagged slip, roll and pitch modes about their own
+/// centres, road camber, heave and lateral noise: 1-3 Hz body motion) on a
+/// town drive: its truth is as consistent with the mechanisation as the
+/// ideal car's. What is left is the two-sample algorithm's coning and
+/// sculling under the body modes.
+#[test]
+fn free_inertial_town_drive_realistic_car_error_free() {
+    for seed in [1, 2] {
+        let prof = drives::town_drive(seed, 60.0, 600.0, 0.0);
+        let (end_h, max_h, att) = run_car(&prof, VehicleDynamics::realistic(seed));
+        let (end_i, _, att_i) = run_car(&prof, VehicleDynamics::default());
+        println!("seed {seed}: realistic end {end_h:.4} m att {att:.2e}; ideal end {end_i:.4} m att {att_i:.2e}");
+        assert!(
+            end_h < 0.02 && max_h < 0.02,
+            "horizontal error {end_h} / {max_h} m"
+        );
+        assert!(att < 1e-7, "attitude error {att} rad");
+    }
 }

@@ -41,7 +41,7 @@ fn produce() -> String {
                 let _ = write!(out, " {x:.10e}");
             }
             let _ = write!(out, " |");
-            for x in s.cal_sigma.iter().chain([s.slip_sigma].iter()) {
+            for x in s.cal_sigma.iter().chain([s.car_sigma[0]].iter()) {
                 let _ = write!(out, " {x:.4e}");
             }
             let _ = writeln!(

@@ -1,6 +1,6 @@
 //! Every column of the LDV/NHC measurement Jacobian against central finite
 //! differences of the nonlinear measurement function, for both models, exact
-//! and small-angle misalignment, with and without the slip state.
+//! and small-angle misalignment, with and without the car states.
 use nalgebra::SVector;
 use nav_core::calib::{LdvCalibration, LdvModelKind};
 use nav_core::idx::{self, at};
@@ -37,6 +37,10 @@ fn truth(opt: &MeasOptions) -> Truth {
         } else {
             0.0
         },
+        slip_lag: if opt.car_states { 1.2e-3 } else { 0.0 },
+        pitch_lag: if opt.car_states { 4e-4 } else { 0.0 },
+        roll_axis: if opt.car_states { 0.3 } else { 0.0 },
+        pitch_centre: if opt.car_states { 1.1 } else { 0.0 },
     };
     let c_nb = c_nb_from_euler(&Euler::from_deg(1.5, -2.0, 35.0));
     let w_ie_n = earth::w_ie_n(28.2f64.to_radians());
@@ -51,6 +55,8 @@ fn truth(opt: &MeasOptions) -> Truth {
             w_ie_n,
             reading_mps: y,
             accel_fwd_mps2: 0.8,
+            accel_lat_rate_mps3: -1.3,
+            accel_fwd_rate_mps3: 0.6,
         },
         &cal,
         opt,
@@ -81,6 +87,10 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
     cal.l_mg_z -= dx[idx::L_MG_Z];
     cal.slip -= dx[idx::SLIP];
     cal.pitch_c -= dx[idx::PITCH_C];
+    cal.slip_lag -= dx[idx::SLIP_LAG];
+    cal.roll_axis -= dx[idx::ROLL_AXIS];
+    cal.pitch_centre -= dx[idx::PITCH_CTR];
+    cal.pitch_lag -= dx[idx::PITCH_LAG];
     let v_n = t.v_n + dx.fixed_rows::<3>(at(idx::VEL));
     measure(
         &MeasInput {
@@ -90,6 +100,8 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
             w_ie_n: t.w_ie_n,
             reading_mps: t.y,
             accel_fwd_mps2: 0.8,
+            accel_lat_rate_mps3: -1.3,
+            accel_fwd_rate_mps3: 0.6,
         },
         &cal,
         opt,
@@ -111,6 +123,8 @@ fn check(opt: MeasOptions) {
             w_ie_n: t.w_ie_n,
             reading_mps: t.y,
             accel_fwd_mps2: 0.8,
+            accel_lat_rate_mps3: -1.3,
+            accel_fwd_rate_mps3: 0.6,
         },
         &t.cal,
         &opt,
@@ -141,6 +155,7 @@ fn jacobian_carrier_centre_exact() {
         exact_rotation: true,
         slip_state: false,
         pitch_state: false,
+        car_states: false,
     });
 }
 
@@ -151,6 +166,7 @@ fn jacobian_carrier_centre_exact_with_slip() {
         exact_rotation: true,
         slip_state: true,
         pitch_state: false,
+        car_states: false,
     });
 }
 
@@ -161,6 +177,18 @@ fn jacobian_carrier_centre_exact_with_slip_and_pitch() {
         exact_rotation: true,
         slip_state: true,
         pitch_state: true,
+        car_states: false,
+    });
+}
+
+#[test]
+fn jacobian_carrier_centre_exact_with_all_car_states() {
+    check(MeasOptions {
+        model: LdvModelKind::CarrierCentre,
+        exact_rotation: true,
+        slip_state: true,
+        pitch_state: true,
+        car_states: true,
     });
 }
 
@@ -171,6 +199,7 @@ fn jacobian_carrier_centre_small_angle() {
         exact_rotation: false,
         slip_state: false,
         pitch_state: false,
+        car_states: false,
     });
 }
 
@@ -181,6 +210,7 @@ fn jacobian_traditional() {
         exact_rotation: true,
         slip_state: false,
         pitch_state: false,
+        car_states: false,
     });
 }
 

@@ -99,3 +99,70 @@ pub fn straight_drive(static_s: f64, cruise_s: f64, yaw0_deg: f64) -> Profile {
         .cruise(cruise_s)
         .build()
 }
+
+/// A town drive drawn per seed: `static_s` at rest, then about
+/// `moving_s` of stop-and-go town driving (speeds 4-16 m/s, accelerations
+/// 0.8-2.5 m/s^2, turns of 30-120 deg both ways at 1.5-3.5 m/s^2 of lateral
+/// acceleration, U-turns at walking pace, hills of 1-5 deg, stops of 5-30 s),
+/// ending at rest. `roll_per_lat_accel` is the road frame's roll in turns (the
+/// ideal car rolls about O_g with it; a realistic car gets 0 and rolls by its
+/// own suspension, [`crate::car`]).
+pub fn town_drive(seed: u64, static_s: f64, moving_s: f64, roll_per_lat_accel: f64) -> Profile {
+    use rand::{Rng, SeedableRng};
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x544f_574e);
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * r.gen::<f64>();
+    // Durations on a 0.1 s grid keep segment ends on the IMU grid.
+    let q = |t: f64| (t.max(0.1) * 10.0).round() / 10.0;
+    let mut b = ProfileBuilder::new(u(-180.0, 180.0).to_radians());
+    b.roll_per_lat_accel = roll_per_lat_accel;
+    let mut b = b.stand(static_s);
+    let end = static_s + moving_s;
+    while b.duration_s() < end - 60.0 {
+        let v = b.speed();
+        let pick = u(0.0, 1.0);
+        b = if v < 1.0 {
+            let target = u(6.0, 16.0);
+            b.accelerate(q(target / u(0.8, 2.5)), target)
+        } else if pick < 0.30 {
+            let dpsi = u(30.0, 120.0) * if u(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+            let t = 8.0 / 3.0 * v * dpsi.abs().to_radians() / u(1.5, 3.5);
+            b.turn(q(t.max(4.0)), dpsi)
+        } else if pick < 0.45 {
+            b.cruise(q(u(5.0, 40.0)))
+        } else if pick < 0.60 {
+            let target = u(4.0, 16.0);
+            let dv = target - v;
+            b.accelerate(q(dv.abs() / u(0.8, 2.5)), dv)
+        } else if pick < 0.70 {
+            b.hill(
+                q(u(20.0, 60.0)),
+                u(1.0, 5.0) * if u(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 },
+            )
+        } else if pick < 0.80 {
+            // U-turn at walking pace, then away again.
+            let slow = u(2.5, 5.0);
+            let b = if v > slow {
+                b.accelerate(q((v - slow) / u(1.0, 2.5)), slow - v)
+            } else {
+                b
+            };
+            let dpsi = if u(0.0, 1.0) < 0.5 { 180.0 } else { -180.0 };
+            b.turn(q(u(10.0, 20.0)), dpsi)
+        } else if pick < 0.90 {
+            // A stop.
+            b.accelerate(q(v / u(1.0, 3.0)), -v).stand(q(u(5.0, 30.0)))
+        } else {
+            // A slalom-like S-bend at moderate lateral acceleration.
+            let d = u(15.0, 40.0);
+            let t = (8.0 / 3.0 * v * d.to_radians() / u(1.0, 3.0)).max(3.0);
+            b.turn(q(t), d).turn(q(t), -2.0 * d).turn(q(t), d)
+        };
+    }
+    let v = b.speed();
+    let b = if v > 0.0 {
+        b.accelerate(q(v / 1.5), -v)
+    } else {
+        b
+    };
+    b.stand(20.0).build()
+}

@@ -6,12 +6,14 @@
 //! Used by tests, benches and the demo; not part of the pure core.
 #![forbid(unsafe_code)]
 
+pub mod car;
 pub mod drives;
 pub mod profile;
 pub mod replay;
 pub mod sensors;
 pub mod truth;
 
+pub use car::{RoadNoise, VehicleDynamics};
 use nav_core::earth;
 use nav_core::rotation::{c_mb_from_misalignment, euler_from_c_nb, Euler};
 use nav_core::{Geodetic, ImuIncrement, Mat3, Vec3};
@@ -21,7 +23,6 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 pub use sensors::{ImuErrors, LdvFaults, LdvModel, ReferenceModel};
 use truth::Mounting;
-pub use truth::VehicleDynamics;
 
 /// Everything that defines a simulated drive besides the profile.
 #[derive(Debug, Clone, Copy)]
@@ -187,17 +188,17 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
     let mut gauss = || -> f64 { StandardNormal.sample(&mut rng) };
 
     let mut pos_g = cfg.start;
+    let motion = truth::Motion::new(profile, &cfg.dynamics, dt);
     let epoch = |t: f64, pos_g: &Geodetic, nd: &truth::Node| TruthEpoch {
         t_s: t,
         pos_b: nd.pos_b,
         v_b_n: nd.v_b_n,
         c_nb: nd.c_nb,
         pos_g: *pos_g,
-        speed_mps: truth::body(profile, &cfg.dynamics, t).speed_mps,
+        speed_mps: truth::body(&motion, t).speed_mps,
         w_em_m: nd.w_em_m,
     };
-    let dynm = cfg.dynamics;
-    let mut node = truth::node(profile, &dynm, &mount, 0.0, &pos_g);
+    let mut node = truth::node(&motion, &mount, 0.0, &pos_g);
     let mut truth_v = Vec::with_capacity(n + 1);
     let mut imu = Vec::with_capacity(n);
     truth_v.push(epoch(0.0, &pos_g, &node));
@@ -209,8 +210,8 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
         let mut dv = node.f_b * (h / 3.0);
         for j in 1..=k_sub {
             let tj = t0 + (j - 1) as f64 * h;
-            pos_g = truth::rk4_step(profile, &dynm, tj, h, &pos_g);
-            node = truth::node(profile, &dynm, &mount, t0 + j as f64 * h, &pos_g);
+            pos_g = truth::rk4_step(&motion, tj, h, &pos_g);
+            node = truth::node(&motion, &mount, t0 + j as f64 * h, &pos_g);
             let w = if j == k_sub {
                 1.0
             } else if j % 2 == 1 {
@@ -250,7 +251,7 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
             && (t - f.first_dropout_s) % f.dropout_every_s < f.dropout_len_s;
         if t > 0.0 && !in_dropout {
             let tr = &truth_v[((t / dt).round() as usize).min(n)];
-            let v_om = truth::v_om_m(profile, &dynm, &mount, t, &tr.pos_g);
+            let v_om = truth::v_om_m(&motion, &mount, t, &tr.pos_g);
             let true_speed = (1.0 + cfg.ldv.dk) * v_om[1];
             let noise: f64 = StandardNormal.sample(&mut rng_l);
             let mut reading = true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs();

@@ -7,9 +7,11 @@
 //! `O_b = O_g + l_bg` and the LDV at `O_m = O_g + l_mg` follow as rigid-body
 //! points; everything is carried through ECEF so no small-angle or
 //! flat-Earth shortcut enters the truth.
+pub use crate::car::VehicleDynamics;
+use crate::car::{self, Response};
 use crate::profile::Profile;
 use nav_core::earth;
-use nav_core::rotation::c_nb_from_euler;
+use nav_core::rotation::{c_nb_from_euler, rot_x, rot_y};
 use nav_core::{Geodetic, Mat3, Vec3};
 
 /// Mounting of the sensors on the car (m axes).
@@ -40,24 +42,32 @@ pub struct Node {
     pub w_em_m: Vec3,
 }
 
-/// Departures of a real car from the NHC at O_g (all zero = perfect NHC).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct VehicleDynamics {
-    /// Rear-axle slip angle per lateral acceleration, rad per m/s^2: lateral
-    /// velocity at O_g = k v^2 w_z (outward in a turn).
-    pub slip_rad_per_mps2: f64,
-    /// Body pitch against the road per forward acceleration, rad per m/s^2
-    /// (nose up when accelerating).
-    pub pitch_rad_per_mps2: f64,
-    /// Heave (vertical bounce of the body) amplitude while moving, m.
-    pub heave_amp_m: f64,
-    /// Heave frequency, Hz.
-    pub heave_freq_hz: f64,
+/// A drive's motion: the profile (road frame r, NHC exact), the car's
+/// departures from it and their response table.
+#[derive(Debug, Clone)]
+pub struct Motion<'a> {
+    /// The road frame's profile.
+    pub profile: &'a Profile,
+    /// The car.
+    pub car: VehicleDynamics,
+    /// The car's lagged and noisy responses on the IMU grid.
+    pub resp: Response,
+}
+
+impl<'a> Motion<'a> {
+    /// The motion of `car` over `profile`, its responses on a grid of `dt`.
+    pub fn new(profile: &'a Profile, car: &VehicleDynamics, dt: f64) -> Self {
+        Self {
+            profile,
+            car: *car,
+            resp: Response::new(profile, car, dt),
+        }
+    }
 }
 
 /// Body kinematics as pure functions of time: the road frame r follows the
-/// profile and obeys the NHC exactly; the body m is pitched against it by
-/// `theta_s = c_p a_fwd` and O_g slips sideways and heaves, eq. (T.1).
+/// profile and obeys the NHC exactly; the body m is rolled and pitched
+/// against it, O_g displaced, slipping and heaving, eq. (T.1), (T.15).
 #[derive(Debug, Clone, Copy)]
 pub struct Body {
     /// m to n.
@@ -70,58 +80,77 @@ pub struct Body {
     pub speed_mps: f64,
 }
 
-/// Eq. (T.1).
-pub fn body(profile: &Profile, dyn_: &VehicleDynamics, t: f64) -> Body {
-    let k = profile.eval(t);
+/// Eq. (T.1), (T.15): `c_rm = Ry(camber + roll) Rx(pitch)`, O_g displaced
+/// from the road point by `r` (rotations about the ground line, the roll axis
+/// and the pitch centre, heave, lateral noise), `v_r = [v beta, v, 0] + r' +
+/// w_nr x r`, `v_m = c_mr v_r`.
+pub fn body(m: &Motion, t: f64) -> Body {
+    let k = m.profile.eval(t);
+    let d = &m.car;
     let c_nr = c_nb_from_euler(&k.euler);
     let w_nr_r = Profile::w_nm_m(&k);
-    let th = dyn_.pitch_rad_per_mps2 * k.accel_mps2;
-    let th_dot = dyn_.pitch_rad_per_mps2 * k.jerk_mps3;
-    let rx = nav_core::rotation::rot_x(th);
-    let c_nm = c_nr * rx;
-    let w_nm_m = rx.transpose() * w_nr_r + Vec3::new(th_dot, 0.0, 0.0);
     let v = k.speed_mps;
-    let slip = dyn_.slip_rad_per_mps2 * v * v * w_nr_r[2];
-    let heave = if dyn_.heave_amp_m > 0.0 {
-        let w = std::f64::consts::TAU * dyn_.heave_freq_hz;
+    let ch = m.resp.eval(t);
+    let (beta, (roll, roll_d), (pitch, pitch_d)) = (ch[car::SLIP].0, ch[car::ROLL], ch[car::PITCH]);
+    let (camber, camber_d) = ch[car::CAMBER];
+    let ry = rot_y(camber + roll);
+    let rx = rot_x(pitch);
+    let c_rm = ry * rx;
+    let w_rm_m =
+        rx.transpose() * Vec3::new(0.0, camber_d + roll_d, 0.0) + Vec3::new(pitch_d, 0.0, 0.0);
+    let w_nm_m = c_rm.transpose() * w_nr_r + w_rm_m;
+    let (ryc, ryr) = (rot_y(camber), rot_y(roll));
+    let g = Vec3::new(0.0, 0.0, d.road.ground_below_m);
+    let a = Vec3::new(0.0, 0.0, d.roll_axis_below_m);
+    let p = Vec3::new(0.0, -d.pitch_centre_fwd_m, d.pitch_centre_below_m);
+    let (ex, ey) = (Vec3::x(), Vec3::y());
+    let r = (ryc - Mat3::identity()) * g
+        + (ryr - Mat3::identity()) * a
+        + (rx - Mat3::identity()) * p
+        + Vec3::new(ch[car::LATERAL].0, 0.0, ch[car::HEAVE].0);
+    let r_dot = ryc * ey.cross(&g) * camber_d
+        + ryr * ey.cross(&a) * roll_d
+        + rx * ex.cross(&p) * pitch_d
+        + Vec3::new(ch[car::LATERAL].1, 0.0, ch[car::HEAVE].1);
+    let v_r = Vec3::new(v * beta, v, 0.0) + r_dot + w_nr_r.cross(&r);
+    let heave = if d.heave_amp_m > 0.0 {
+        let w = std::f64::consts::TAU * d.heave_freq_hz;
         // Fades in with speed so the car is still at rest.
-        dyn_.heave_amp_m * w * (w * t).cos() * (v / (v + 1.0))
+        d.heave_amp_m * w * (w * t).cos() * (v / (v + 1.0))
     } else {
         0.0
     };
-    let v_m = rx.transpose() * Vec3::new(slip, v, 0.0) + Vec3::new(0.0, 0.0, heave);
     Body {
-        c_nm,
+        c_nm: c_nr * c_rm,
         w_nm_m,
-        v_m,
+        v_m: c_rm.transpose() * v_r + Vec3::new(0.0, 0.0, heave),
         speed_mps: v,
     }
 }
 
-/// 5-point central difference of a vector function of time (error ~1e-12 relative).
-fn d_dt(f: impl Fn(f64) -> Vec3, t: f64) -> Vec3 {
+/// 5-point central differences of the body's `v_m` and `w_nm_m` (error
+/// ~1e-12 relative): `(dv_m/dt, dw_nm_m/dt)`.
+fn d_dt_body(m: &Motion, t: f64) -> (Vec3, Vec3) {
     let h = 2e-4;
-    (f(t - 2.0 * h) - 8.0 * f(t - h) + 8.0 * f(t + h) - f(t + 2.0 * h)) / (12.0 * h)
+    let [a, b, c, d] = [-2.0, -1.0, 1.0, 2.0].map(|k| body(m, t + k * h));
+    let f = |x: Vec3, y: Vec3, z: Vec3, w: Vec3| (x - 8.0 * y + 8.0 * z - w) / (12.0 * h);
+    (
+        f(a.v_m, b.v_m, c.v_m, d.v_m),
+        f(a.w_nm_m, b.w_nm_m, c.w_nm_m, d.w_nm_m),
+    )
 }
 
 /// Time derivative of `[lat, lon, h]` of O_g, for the RK4 integration, eq. (T.2).
-pub fn pos_g_rate(profile: &Profile, dyn_: &VehicleDynamics, t: f64, pos_g: &Geodetic) -> Vec3 {
-    let b = body(profile, dyn_, t);
+pub fn pos_g_rate(m: &Motion, t: f64, pos_g: &Geodetic) -> Vec3 {
+    let b = body(m, t);
     earth::pos_rate(pos_g, &(b.c_nm * b.v_m))
 }
 
 /// The full kinematics at time `t` with O_g at `pos_g`, eq. (T.3)-(T.9).
-pub fn node(
-    profile: &Profile,
-    dyn_: &VehicleDynamics,
-    mount: &Mounting,
-    t: f64,
-    pos_g: &Geodetic,
-) -> Node {
-    let b = body(profile, dyn_, t);
+pub fn node(m: &Motion, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Node {
+    let b = body(m, t);
     let (c_nm, v_m, w_nm_m) = (b.c_nm, b.v_m, b.w_nm_m);
-    let dv_m = d_dt(|x| body(profile, dyn_, x).v_m, t);
-    let dw_nm_m = d_dt(|x| body(profile, dyn_, x).w_nm_m, t);
+    let (dv_m, dw_nm_m) = d_dt_body(m, t);
     let c_en_g = earth::c_en(pos_g);
     let c_em = c_en_g * c_nm;
 
@@ -177,29 +206,17 @@ pub fn node(
 
 /// Velocity of the LDV centre O_m relative to e, in m axes, eq. (T.10):
 /// `v_Om_m = v_g_m + w_em_m x l_mg_m`.
-pub fn v_om_m(
-    profile: &Profile,
-    dyn_: &VehicleDynamics,
-    mount: &Mounting,
-    t: f64,
-    pos_g: &Geodetic,
-) -> Vec3 {
-    let b = body(profile, dyn_, t);
+pub fn v_om_m(m: &Motion, mount: &Mounting, t: f64, pos_g: &Geodetic) -> Vec3 {
+    let b = body(m, t);
     let w_en_m = b.c_nm.transpose() * earth::w_en_n(pos_g, &(b.c_nm * b.v_m));
     let w_em_m = b.w_nm_m + w_en_m;
     b.v_m + w_em_m.cross(&mount.l_mg_m)
 }
 
 /// One RK4 step of O_g's geodetic position, eq. (T.2).
-pub fn rk4_step(
-    profile: &Profile,
-    dyn_: &VehicleDynamics,
-    t: f64,
-    h: f64,
-    p: &Geodetic,
-) -> Geodetic {
+pub fn rk4_step(m: &Motion, t: f64, h: f64, p: &Geodetic) -> Geodetic {
     let x = p.as_vec();
-    let f = |tt: f64, xx: &Vec3| pos_g_rate(profile, dyn_, tt, &Geodetic::from_vec(xx));
+    let f = |tt: f64, xx: &Vec3| pos_g_rate(m, tt, &Geodetic::from_vec(xx));
     let k1 = f(t, &x);
     let k2 = f(t + 0.5 * h, &(x + 0.5 * h * k1));
     let k3 = f(t + 0.5 * h, &(x + 0.5 * h * k2));

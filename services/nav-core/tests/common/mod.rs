@@ -40,9 +40,9 @@ pub fn run(rec: &Recording, static_s: f64, ldv: LdvFilterConfig) -> NavigatorSta
     nav.state()
 }
 
-/// Carrier-centre configuration with optional slip and pitch states.
+/// The paper's carrier-centre configuration with optional slip and pitch states.
 pub fn cc(slip: bool, pitch: bool) -> LdvFilterConfig {
-    let mut c = LdvFilterConfig::default();
+    let mut c = LdvFilterConfig::paper();
     c.meas.model = LdvModelKind::CarrierCentre;
     c.meas.slip_state = slip;
     c.meas.pitch_state = pitch;

@@ -1,0 +1,245 @@
+//! Colour-aware noise of the three LDV/NHC rows, eq. (L.10a)-(L.10d) of
+//! `docs/ldv-filter.md`: a real car's NHC violations (suspension modes, slip
+//! transients, road noise) are correlated over tenths of a second to
+//! seconds, but arrive at 100 Hz. Fused as white noise they make sigma
+//! shrink far below the error. Each row's residuals are measured online:
+//! their white variance (L.10a) and their integrated correlation from batch
+//! means over blocks (L.10b); the row noise is the white variance times that
+//! factor (L.10c), so the information per second is what the data carry.
+//! Pure, fixed-size, no allocation.
+
+/// Settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowNoiseConfig {
+    /// Measure and apply (false: the configured white noise, as the paper).
+    pub enabled: bool,
+    /// Memory of the running averages, s of updates.
+    pub window_s: f64,
+    /// Block length of the batch means, s.
+    pub block_s: f64,
+    /// Largest inflation factor.
+    pub max_factor: f64,
+    /// Blocks before the measured factor is used.
+    pub min_blocks: u32,
+}
+
+impl Default for RowNoiseConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            window_s: 120.0,
+            block_s: 2.0,
+            max_factor: 400.0,
+            min_blocks: 10,
+        }
+    }
+}
+
+/// What the rows look like (m axes: lateral, forward, vertical).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RowNoiseReport {
+    /// White (sample) sigma of each row, m/s (L.10a).
+    pub white_sigma_mps: [f64; 3],
+    /// Integrated correlation factor of each row (1 = white) (L.10b).
+    pub factor: [f64; 3],
+    /// Mean normalised residual `r^2 / S` of each row over the window (about
+    /// 1 when the row's total noise model is right; well above 1 = the car
+    /// violates the model more than the filter assumes).
+    pub mean_nis_row: [f64; 3],
+    /// Blocks measured so far.
+    pub blocks: u64,
+}
+
+/// Running statistics of the row residuals.
+#[derive(Debug, Clone)]
+pub struct RowNoise {
+    cfg: RowNoiseConfig,
+    /// Configured white variances (floors), (m/s)^2.
+    floor: [f64; 3],
+    /// EWMA of `r^2 - hph` per row.
+    white: [f64; 3],
+    /// EWMA of `r^2 / S` per row.
+    nis: [f64; 3],
+    /// EWMA of `n (mean r)^2 - mean hph` over blocks, per row.
+    block: [f64; 3],
+    /// EWMA of the white part over blocks (same weights as `block`).
+    block_white: [f64; 3],
+    acc_r: [f64; 3],
+    acc_r2: [f64; 3],
+    acc_h: [f64; 3],
+    acc_n: u32,
+    acc_t0: f64,
+    last_t: f64,
+    blocks: u64,
+    seen: u64,
+}
+
+impl RowNoise {
+    /// New, with the configured white sigmas of the rows (lateral, forward, vertical).
+    pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3]) -> Self {
+        let floor = sigma.map(|s| s * s);
+        Self {
+            cfg,
+            floor,
+            white: floor,
+            nis: [1.0; 3],
+            block: floor,
+            block_white: floor,
+            acc_r: [0.0; 3],
+            acc_r2: [0.0; 3],
+            acc_h: [0.0; 3],
+            acc_n: 0,
+            acc_t0: f64::NAN,
+            last_t: f64::NAN,
+            blocks: 0,
+            seen: 0,
+        }
+    }
+
+    /// Variance of row `i` for the next update, (m/s)^2, eq. (L.10c):
+    /// `max(floor_i, white_i) * factor_i`. `floor_i` is the row's configured
+    /// white variance at this reading (the LDV row's depends on speed).
+    pub fn variance(&self, i: usize, floor_i: f64) -> f64 {
+        if !self.cfg.enabled {
+            return floor_i;
+        }
+        floor_i.max(self.white[i]) * self.factor(i)
+    }
+
+    /// Integrated correlation factor of row `i`, eq. (L.10b).
+    pub fn factor(&self, i: usize) -> f64 {
+        if !self.cfg.enabled || self.blocks < u64::from(self.cfg.min_blocks) {
+            return 1.0;
+        }
+        let den = self.block_white[i].max(self.floor[i]).max(1e-12);
+        (self.block[i] / den).clamp(1.0, self.cfg.max_factor)
+    }
+
+    /// Take one update's residuals `r` and the state part `hph` of their
+    /// variance (m axes, diagonal) and the total `s` (also for a gated
+    /// reading: its residual is clipped at 3 sigma so an outlier weighs
+    /// little, but a car the model underrates is seen), at time `t_s`.
+    pub fn push(&mut self, t_s: f64, r: &[f64; 3], hph: &[f64; 3], s: &[f64; 3]) {
+        if !self.cfg.enabled || !t_s.is_finite() {
+            return;
+        }
+        let rate_hz = 100.0;
+        let a = 1.0 / (self.cfg.window_s * rate_hz).max(1.0);
+        let gap = !(t_s - self.last_t <= 0.2);
+        if gap || t_s - self.acc_t0 >= self.cfg.block_s {
+            self.close_block();
+            self.acc_t0 = t_s;
+        }
+        self.last_t = t_s;
+        for i in 0..3 {
+            let lim = 3.0 * s[i].max(0.0).sqrt();
+            let ri = r[i].clamp(-lim, lim);
+            if !(ri.is_finite() && hph[i].is_finite() && s[i] > 0.0) {
+                continue;
+            }
+            let w = if self.seen == 0 { 1.0 } else { a };
+            self.white[i] += w * ((ri * ri - hph[i]) - self.white[i]);
+            self.nis[i] += w * (ri * ri / s[i] - self.nis[i]);
+            self.acc_r[i] += ri;
+            self.acc_r2[i] += ri * ri;
+            self.acc_h[i] += hph[i];
+        }
+        self.acc_n += 1;
+        self.seen += 1;
+    }
+
+    /// A block ends: its batch mean feeds (L.10b). Blocks shorter than half
+    /// the block length (cut by a gap) are dropped.
+    fn close_block(&mut self) {
+        let n = f64::from(self.acc_n);
+        let full = self.cfg.block_s * 100.0;
+        if n >= 0.5 * full {
+            let b = 1.0 / (self.cfg.window_s / self.cfg.block_s).max(1.0);
+            let w = if self.blocks == 0 { 1.0 } else { b };
+            for i in 0..3 {
+                let m = self.acc_r[i] / n;
+                let h = self.acc_h[i] / n;
+                let white = self.acc_r2[i] / n - h;
+                // The state part is the same in every sample of a block (its
+                // error is constant there): n m^2 holds n h of it.
+                self.block[i] += w * ((n * m * m - n * h).max(0.0) - self.block[i]);
+                self.block_white[i] += w * (white.max(0.0) - self.block_white[i]);
+            }
+            self.blocks += 1;
+        }
+        self.acc_r = [0.0; 3];
+        self.acc_r2 = [0.0; 3];
+        self.acc_h = [0.0; 3];
+        self.acc_n = 0;
+    }
+
+    /// The current picture.
+    pub fn report(&self) -> RowNoiseReport {
+        RowNoiseReport {
+            white_sigma_mps: std::array::from_fn(|i| self.white[i].max(0.0).sqrt()),
+            factor: std::array::from_fn(|i| self.factor(i)),
+            mean_nis_row: self.nis,
+            blocks: self.blocks,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+
+    /// Residuals of first-order Gauss-Markov noise with correlation time
+    /// `tau` at 100 Hz: the factor must come out near `2 tau f - 1`
+    /// (the integrated autocorrelation `(1 + rho) / (1 - rho)`).
+    fn factor_of(tau: f64) -> f64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut rn = RowNoise::new(
+            RowNoiseConfig {
+                window_s: 2000.0,
+                block_s: 10.0,
+                ..Default::default()
+            },
+            [0.001; 3],
+        );
+        let dt = 0.01;
+        let rho: f64 = if tau > 0.0 { (-dt / tau).exp() } else { 0.0 };
+        let mut x = 0.0;
+        for k in 0..400_000 {
+            let g: f64 = StandardNormal.sample(&mut rng);
+            x = rho * x + (1.0 - rho * rho).sqrt() * 0.02 * g;
+            rn.push(k as f64 * dt, &[x; 3], &[0.0; 3], &[1.0; 3]);
+        }
+        let rep = rn.report();
+        assert!((rep.white_sigma_mps[0] / 0.02 - 1.0).abs() < 0.1, "{rep:?}");
+        rep.factor[0]
+    }
+
+    #[test]
+    fn white_residuals_give_factor_one_and_correlated_the_integrated_time() {
+        assert!((factor_of(0.0) - 1.0).abs() < 0.2);
+        for tau in [0.1f64, 0.3] {
+            let rho = (-0.01 / tau).exp();
+            let expect = (1.0 + rho) / (1.0 - rho);
+            let f = factor_of(tau);
+            assert!(
+                (f / expect - 1.0).abs() < 0.25,
+                "tau {tau}: {f} vs {expect}"
+            );
+        }
+    }
+
+    #[test]
+    fn disabled_gives_the_configured_noise() {
+        let rn = RowNoise::new(
+            RowNoiseConfig {
+                enabled: false,
+                ..Default::default()
+            },
+            [0.02; 3],
+        );
+        assert_eq!(rn.variance(0, 4e-4), 4e-4);
+        assert_eq!(rn.factor(2), 1.0);
+    }
+}
