@@ -7,40 +7,44 @@ use crate::align::feedback;
 use crate::earth;
 use crate::idx;
 use crate::ldv_filter::{LdvFilter, LdvOutcome, XVec};
-use crate::ldv_meas::{measure_with, misalignment, MeasInput};
+use crate::ldv_meas::{measure_with, misalignment, MeasInput, PITCH_BASIS_S, SLIP_BASIS_S};
 use crate::mech::Strapdown;
 use crate::navigator::{CompensatedVelocity, LdvSample};
 use crate::small_rotation::slerp;
 use crate::stationary::StationaryDetector;
 use crate::types::{Mat3, NavState, Vec3};
 
-/// Time constant of the smoothing of the acceleration rates, s (L.3b).
-pub const RATE_TAU_S: f64 = 0.1;
-
-/// `d x / dt` of a noisy signal as the rate of its first-order low-pass,
-/// eq. (L.3b): `xbar' = (x - xbar) / tau`. Restarts after a gap.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct SmoothRate {
-    xbar: f64,
+/// First-order low-passes of one signal with the time constants `taus`,
+/// eq. (L.3b): `x_j' = (x - x_j) / tau_j`, exact over each step; they start
+/// at the signal (and restart there after a gap of 0.5 s or more).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LowPasses<const K: usize> {
+    x: [f64; K],
     last_t: Option<f64>,
 }
 
-impl SmoothRate {
-    /// Take `x` at `t` and return the smoothed rate.
-    pub(crate) fn push(&mut self, t: f64, x: f64) -> f64 {
-        let dt = match self.last_t {
-            Some(t0) if t > t0 && t - t0 < 0.5 => t - t0,
-            _ => {
-                self.xbar = x;
-                self.last_t = Some(t);
-                return 0.0;
+impl<const K: usize> LowPasses<K> {
+    /// Not started.
+    pub(crate) fn new() -> Self {
+        Self {
+            x: [0.0; K],
+            last_t: None,
+        }
+    }
+
+    /// Take `x` at `t`; the filtered values.
+    pub(crate) fn push(&mut self, t: f64, x: f64, taus: &[f64; K]) -> [f64; K] {
+        match self.last_t {
+            Some(t0) if t > t0 && t - t0 < 0.5 => {
+                let dt = t - t0;
+                for (xj, tau) in self.x.iter_mut().zip(taus) {
+                    *xj += (1.0 - (-dt / tau).exp()) * (x - *xj);
+                }
             }
-        };
+            _ => self.x = [x; K],
+        }
         self.last_t = Some(t);
-        // Exact discretisation of the low-pass over dt.
-        let g = 1.0 - (-dt / RATE_TAU_S).exp();
-        self.xbar += g * (x - self.xbar);
-        (x - self.xbar) / RATE_TAU_S
+        self.x
     }
 }
 
@@ -59,8 +63,8 @@ pub(crate) struct Aided {
     pub(crate) det: StationaryDetector<100>,
     pub(crate) last_nis: f64,
     pub(crate) velocity: CompensatedVelocity,
-    pub(crate) lat_rate: SmoothRate,
-    pub(crate) fwd_rate: SmoothRate,
+    pub(crate) lat_lp: LowPasses<2>,
+    pub(crate) fwd_lp: LowPasses<3>,
 }
 
 impl Aided {
@@ -97,12 +101,16 @@ impl Aided {
         let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
         let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, meas.exact_rotation);
         let c_nm = c_nb * mis[0];
-        let accel_fwd_mps2 = (c_nm.transpose() * acc_n)[1];
-        // (L.3b) rates of the car's accelerations, smoothed; the lateral one
-        // from the reading and the yaw rate (m axes).
-        let w_z_m = (mis[3] * w_eb_b)[2];
-        let accel_lat_rate_mps3 = a.lat_rate.push(l.t_s, l.speed_mps * w_z_m);
-        let accel_fwd_rate_mps3 = a.fwd_rate.push(l.t_s, accel_fwd_mps2);
+        let accel_fwd_raw = (c_nm.transpose() * acc_n)[1];
+        // (L.3b) the lateral acceleration (reading times the yaw rate, m
+        // axes) through the slip basis, the forward one's smoothed rate.
+        // a_lat = v w_z with v the forward speed of O_g, eq. (L.2).
+        let w_m = mis[3] * w_eb_b;
+        let cal = &a.filt.cal;
+        let v_g = l.speed_mps / (1.0 + cal.dk) - (w_m[2] * cal.l_mg_x - w_m[0] * cal.l_mg_z);
+        let accel_lat_lp_mps2 = a.lat_lp.push(l.t_s, v_g * w_m[2], &SLIP_BASIS_S);
+        let [f0, f1, f2] = a.fwd_lp.push(l.t_s, accel_fwd_raw, &PITCH_BASIS_S);
+        let (accel_fwd_mps2, accel_fwd_lp_mps2) = (f0, [f1, f2]);
         let m = measure_with(
             &MeasInput {
                 c_nb,
@@ -111,8 +119,8 @@ impl Aided {
                 w_ie_n,
                 reading_mps: l.speed_mps,
                 accel_fwd_mps2,
-                accel_lat_rate_mps3,
-                accel_fwd_rate_mps3,
+                accel_lat_lp_mps2,
+                accel_fwd_lp_mps2,
             },
             &a.filt.cal,
             &meas,

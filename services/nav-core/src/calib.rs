@@ -54,10 +54,14 @@ pub struct LdvCalibration {
     pub slip: f64,
     /// Body pitch against the road per forward acceleration, rad per m/s^2.
     pub pitch_c: f64,
-    /// Slip lag term `k tau`, rad s per m/s^2 (L.3a).
-    pub slip_lag: f64,
-    /// Pitch lag term `c_p tau_p`, rad s per m/s^2 (L.3a).
-    pub pitch_lag: f64,
+    /// Slip gain through the 0.15 s low-pass, rad per m/s^2 (L.3a).
+    pub slip_mid: f64,
+    /// Slip gain through the 0.5 s low-pass, rad per m/s^2 (L.3a).
+    pub slip_slow: f64,
+    /// Pitch gain through the 0.05 s low-pass, rad per m/s^2 (L.3a).
+    pub pitch_mid: f64,
+    /// Pitch gain through the 0.2 s low-pass, rad per m/s^2 (L.3a).
+    pub pitch_slow: f64,
     /// Roll axis below O_g, m (L.3a).
     pub roll_axis: f64,
     /// Pitch centre ahead of O_g, m (L.3a).
@@ -66,16 +70,24 @@ pub struct LdvCalibration {
 
 impl LdvCalibration {
     /// The car states in [`crate::idx::CAR`] order: slip, pitch compliance,
-    /// slip lag, roll axis, pitch centre, pitch lag.
-    pub fn car_array(&self) -> [f64; 6] {
+    /// slip mid, roll axis, pitch centre, pitch mid, slip slow, pitch slow.
+    pub fn car_array(&self) -> [f64; crate::idx::N_CAR] {
         [
             self.slip,
             self.pitch_c,
-            self.slip_lag,
+            self.slip_mid,
             self.roll_axis,
             self.pitch_centre,
-            self.pitch_lag,
+            self.pitch_mid,
+            self.slip_slow,
+            self.pitch_slow,
         ]
+    }
+
+    /// Steady-state slip angle per lateral acceleration (all three slip
+    /// gains), rad per m/s^2.
+    pub fn slip_total(&self) -> f64 {
+        self.slip + self.slip_mid + self.slip_slow
     }
 
     /// The 8 paper parameters in state order `[phi_x, phi_z, dk, l_bg(3), l_mg_x, l_mg_z]`.
@@ -118,10 +130,10 @@ pub struct CalibrationSigma {
     pub slip: f64,
     /// Pitch compliance, rad per m/s^2 (used only when that state is on).
     pub pitch_c: f64,
-    /// Slip lag `k tau`, rad s per m/s^2 (car states).
-    pub slip_lag: f64,
-    /// Pitch lag `c_p tau_p`, rad s per m/s^2 (car states).
-    pub pitch_lag: f64,
+    /// Each lagged slip gain, rad per m/s^2 (car states).
+    pub slip_lagged: f64,
+    /// Each lagged pitch gain, rad per m/s^2 (car states).
+    pub pitch_lagged: f64,
     /// Roll axis depth below O_g, m (car states): the spread of real cars,
     /// so that the vertical lever arms it confounds stay honest.
     pub roll_axis: f64,
@@ -137,8 +149,8 @@ impl Default for CalibrationSigma {
             lever: 1.0,
             slip: 0.5f64.to_radians(),
             pitch_c: 1.0f64.to_radians(),
-            slip_lag: 5e-3,
-            pitch_lag: 5e-3,
+            slip_lagged: 0.5f64.to_radians(),
+            pitch_lagged: 0.5f64.to_radians(),
             roll_axis: ROLL_AXIS_PRIOR.1,
             pitch_centre: 2.0,
         }

@@ -44,21 +44,32 @@ pub const SLIP: usize = 23;
 /// Optional suspension state: body pitch against the road per forward
 /// acceleration (rad per m/s^2).
 pub const PITCH_C: usize = 24;
-/// Car state: slip lag `k tau` (rad s per m/s^2), eq. (L.3a).
-pub const SLIP_LAG: usize = 25;
+/// Car state: slip gain on the lateral acceleration through the 0.15 s
+/// low-pass (rad per m/s^2), eq. (L.3a).
+pub const SLIP_MID: usize = 25;
 /// Car state: roll axis below O_g (m), eq. (L.3a).
 pub const ROLL_AXIS: usize = 26;
 /// Car state: pitch centre ahead of O_g (m), eq. (L.3a).
 pub const PITCH_CTR: usize = 27;
-/// Car state: pitch lag `c_p tau_p` (rad s per m/s^2), eq. (L.3a).
-pub const PITCH_LAG: usize = 28;
+/// Car state: pitch gain on the forward acceleration through the 0.05 s
+/// low-pass (rad per m/s^2), eq. (L.3a).
+pub const PITCH_MID: usize = 28;
+/// Car state: slip gain on the lateral acceleration through the 0.5 s
+/// low-pass (rad per m/s^2), eq. (L.3a).
+pub const SLIP_SLOW: usize = 29;
+/// Car state: pitch gain on the forward acceleration through the 0.2 s
+/// low-pass (rad per m/s^2), eq. (L.3a).
+pub const PITCH_SLOW: usize = 30;
 /// Total number of states of the calibration filter: the paper's 23 plus the
-/// six car states (an option that is off keeps zero variance and no H
+/// eight car states (an option that is off keeps zero variance and no H
 /// entries, so the filter is then the paper's 23-state one).
-pub const N: usize = 29;
-/// The car states (slip, pitch compliance, slip lag, roll axis, pitch
-/// centre, pitch lag), [`crate::calib::LdvCalibration::car_array`] order.
-pub const CAR: Range<usize> = 23..29;
+pub const N: usize = 31;
+/// The car states (slip, pitch compliance, slip mid, roll axis, pitch
+/// centre, pitch mid, slip slow, pitch slow),
+/// [`crate::calib::LdvCalibration::car_array`] order.
+pub const CAR: Range<usize> = 23..31;
+/// Number of car states.
+pub const N_CAR: usize = 8;
 /// The 8 calibration states of the paper, in its order.
 pub const CAL: Range<usize> = 15..23;
 /// Number of paper calibration states.

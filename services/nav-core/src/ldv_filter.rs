@@ -192,10 +192,12 @@ impl LdvFilter {
                 set(idx::PITCH_C, s.pitch_c);
             }
             if cfg.meas.car_states {
-                set(idx::SLIP_LAG, s.slip_lag);
+                set(idx::SLIP_MID, s.slip_lagged);
+                set(idx::SLIP_SLOW, s.slip_lagged);
                 set(idx::ROLL_AXIS, s.roll_axis);
                 set(idx::PITCH_CTR, s.pitch_centre);
-                set(idx::PITCH_LAG, s.pitch_lag);
+                set(idx::PITCH_MID, s.pitch_lagged);
+                set(idx::PITCH_SLOW, s.pitch_lagged);
             }
         }
         if let Some(c) = &cfg.prior_cov {
@@ -332,10 +334,12 @@ impl LdvFilter {
         c.l_mg_z += dx[idx::L_MG_Z];
         c.slip += dx[idx::SLIP];
         c.pitch_c += dx[idx::PITCH_C];
-        c.slip_lag += dx[idx::SLIP_LAG];
+        c.slip_mid += dx[idx::SLIP_MID];
+        c.slip_slow += dx[idx::SLIP_SLOW];
         c.roll_axis += dx[idx::ROLL_AXIS];
         c.pitch_centre += dx[idx::PITCH_CTR];
-        c.pitch_lag += dx[idx::PITCH_LAG];
+        c.pitch_mid += dx[idx::PITCH_MID];
+        c.pitch_slow += dx[idx::PITCH_SLOW];
     }
 
     /// Full covariance at the latest epoch (completes a waiting propagation).
@@ -359,7 +363,7 @@ impl LdvFilter {
     }
 
     /// 1-sigma of the car states ([`idx::CAR`] order; 0 for a state not in use).
-    pub fn sigma_car(&self) -> [f64; 6] {
+    pub fn sigma_car(&self) -> [f64; idx::N_CAR] {
         std::array::from_fn(|i| {
             let k = idx::CAR.start + i;
             self.kf.p[(k, k)].max(0.0).sqrt()

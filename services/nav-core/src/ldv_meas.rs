@@ -12,6 +12,17 @@ use crate::small_rotation::sin_cos_small;
 use crate::types::{Mat3, Vec3};
 use nalgebra::SMatrix;
 
+/// Time constants of the lagged slip basis, s (L.3a): with the direct
+/// term they span the first-order lags of 0.05-0.5 s to about 2 % of the
+/// slip (docs/ldv-filter.md, "The car states").
+pub const SLIP_BASIS_S: [f64; 2] = [0.15, 0.5];
+
+/// Time constants of the pitch basis, s (L.3a): the first smooths the
+/// forward acceleration of the compliance term, the other two carry the
+/// lagged gains; together they follow the suspension's pitch mode (1-2 Hz,
+/// damping 0.3-0.6) to about 2 % at the rates of a car's accelerations.
+pub const PITCH_BASIS_S: [f64; 3] = [0.03, 0.1, 0.3];
+
 /// 3 x N measurement matrix.
 pub type HMat = SMatrix<f64, 3, { idx::N }>;
 
@@ -27,7 +38,7 @@ pub struct MeasOptions {
     /// Estimate the suspension pitch compliance (state [`idx::PITCH_C`]).
     pub pitch_state: bool,
     /// Estimate the car states of eq. (L.3a): slip and pitch lags, roll axis,
-    /// pitch centre ([`idx::SLIP_LAG`]..=[`idx::PITCH_LAG`]).
+    /// pitch centre ([`idx::SLIP_MID`]..=[`idx::PITCH_SLOW`]).
     pub car_states: bool,
 }
 
@@ -46,11 +57,14 @@ pub struct MeasInput {
     pub reading_mps: f64,
     /// Forward acceleration of the car (m axes), m/s^2; used by the pitch-compliance state.
     pub accel_fwd_mps2: f64,
-    /// Rate of the lateral acceleration `d(v w_z)/dt`, m/s^3 (smoothed, an
-    /// input: no error state), for the slip lag of (L.3a).
-    pub accel_lat_rate_mps3: f64,
-    /// Rate of the forward acceleration, m/s^3 (smoothed input), for the pitch lag.
-    pub accel_fwd_rate_mps3: f64,
+    /// The lateral acceleration `y w_z` through the low-passes of
+    /// [`SLIP_BASIS_S`], m/s^2 (inputs: no error state), for the lagged slip
+    /// of (L.3a).
+    pub accel_lat_lp_mps2: [f64; 2],
+    /// The forward acceleration through the second and third low-passes
+    /// of [`PITCH_BASIS_S`], m/s^2 (inputs), for the lagged pitch of (L.3a)
+    /// (the first one is `accel_fwd_mps2` itself).
+    pub accel_fwd_lp_mps2: [f64; 2],
 }
 
 /// Prediction, residual and Jacobian.
@@ -127,25 +141,35 @@ pub fn measure_with(
             let v = y / sf - (w[2] * lx - w[0] * lz);
             let s = if opt.slip_state { cal.slip } else { 0.0 };
             let cp = if opt.pitch_state { cal.pitch_c } else { 0.0 };
-            let (sl, pl, hr, dp) = if opt.car_states {
-                (cal.slip_lag, cal.pitch_lag, cal.roll_axis, cal.pitch_centre)
+            let (hr, dp) = if opt.car_states {
+                (cal.roll_axis, cal.pitch_centre)
             } else {
-                (0.0, 0.0, 0.0, 0.0)
+                (0.0, 0.0)
             };
-            let (af, daf, dal) = (
+            let (af, lp, fp) = (
                 inp.accel_fwd_mps2,
-                inp.accel_fwd_rate_mps3,
-                inp.accel_lat_rate_mps3,
+                inp.accel_lat_lp_mps2,
+                inp.accel_fwd_lp_mps2,
             );
+            // Lagged slip angle and body pitch: the basis gains times the
+            // filtered accelerations.
+            let (beta_lag, theta_lag) = if opt.car_states {
+                (
+                    cal.slip_mid * lp[0] + cal.slip_slow * lp[1],
+                    cal.pitch_mid * fp[0] + cal.pitch_slow * fp[1],
+                )
+            } else {
+                (0.0, 0.0)
+            };
             // (L.3), (L.3a): velocity of O_g (NHC; slip with its lag, roll
             // about the roll axis, suspension pitch with its lag and about
             // the pitch centre) plus the lever arm to O_b.
             let u = Vec3::new(
-                s * v * v * w[2] - sl * v * dal + hr * w[1],
+                s * v * v * w[2] + v * beta_lag + hr * w[1],
                 v,
-                -cp * v * af + pl * v * daf - dp * w[0],
+                -cp * v * af - v * theta_lag - dp * w[0],
             ) + w.cross(&cal.l_bg_m);
-            let a = Vec3::new(2.0 * s * v * w[2] - sl * dal, 1.0, -cp * af + pl * daf);
+            let a = Vec3::new(2.0 * s * v * w[2] + beta_lag, 1.0, -cp * af - theta_lag);
             let dv_dw = nalgebra::RowVector3::new(lz, 0.0, -lx);
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
             g_w[(0, 2)] += s * v * v;
@@ -163,10 +187,12 @@ pub fn measure_with(
             }
             if opt.car_states {
                 let col = |x: f64, z: f64| c_nm * Vec3::new(x, 0.0, z);
-                h.set_column(idx::SLIP_LAG, &col(-v * dal, 0.0));
+                h.set_column(idx::SLIP_MID, &col(v * lp[0], 0.0));
+                h.set_column(idx::SLIP_SLOW, &col(v * lp[1], 0.0));
                 h.set_column(idx::ROLL_AXIS, &col(w[1], 0.0));
                 h.set_column(idx::PITCH_CTR, &col(0.0, -w[0]));
-                h.set_column(idx::PITCH_LAG, &col(0.0, v * daf));
+                h.set_column(idx::PITCH_MID, &col(0.0, -v * fp[0]));
+                h.set_column(idx::PITCH_SLOW, &col(0.0, -v * fp[1]));
             }
             (u, v, a, g_w)
         }

@@ -6,7 +6,7 @@
 //! used at the first IMU epoch `t_k >= t_l` with the SINS velocity, attitude
 //! and rate interpolated to `t_l` (L.15); one that arrives before that epoch
 //! waits in a fixed queue; one older than the previous epoch is late and dropped.
-use crate::aiding::{Aided, SmoothRate};
+use crate::aiding::{Aided, LowPasses};
 use crate::align;
 use crate::calib::LdvCalibration;
 use crate::error::NavError;
@@ -69,8 +69,9 @@ pub struct NavigatorState {
     /// 1-sigma of the 8 calibration states.
     pub cal_sigma: [f64; 8],
     /// 1-sigma of the car states (`idx::CAR` order: slip, pitch
-    /// compliance, slip lag, roll axis, pitch centre, pitch lag; 0 when off).
-    pub car_sigma: [f64; 6],
+    /// compliance, slip mid, roll axis, pitch centre, pitch lag, slip slow;
+    /// 0 when off).
+    pub car_sigma: [f64; crate::idx::N_CAR],
     /// Covariance of the 8 calibration states.
     pub cal_cov: Cov8,
     /// Converged flags.
@@ -172,8 +173,8 @@ impl Navigator {
                     }),
                     last_nis: 0.0,
                     velocity: CompensatedVelocity::default(),
-                    lat_rate: SmoothRate::default(),
-                    fwd_rate: SmoothRate::default(),
+                    lat_lp: LowPasses::new(),
+                    fwd_lp: LowPasses::new(),
                 });
                 self.queue = [None; QUEUE];
             }
@@ -304,7 +305,7 @@ impl Navigator {
                     bias_a_b: st.bias_a_b,
                     cal: self.cfg.ldv.prior,
                     cal_sigma: [f64::NAN; 8],
-                    car_sigma: [f64::NAN; 6],
+                    car_sigma: [f64::NAN; crate::idx::N_CAR],
                     cal_cov: Cov8::from_element(f64::NAN),
                     converged: [false; 8],
                     counters: LdvCounters::default(),

@@ -13,13 +13,17 @@
 pub struct RowNoiseConfig {
     /// Measure and apply (false: the configured white noise, as the paper).
     pub enabled: bool,
-    /// Memory of the running averages, s of updates.
+    /// Memory of the running averages of the samples and the short blocks, s.
     pub window_s: f64,
-    /// Block length of the batch means, s.
+    /// Short block length of the batch means, s.
     pub block_s: f64,
+    /// Long block length, s (correlations over a manoeuvre).
+    pub long_block_s: f64,
+    /// Memory of the long blocks' average, s.
+    pub long_window_s: f64,
     /// Largest inflation factor.
     pub max_factor: f64,
-    /// Blocks before the measured factor is used.
+    /// Blocks of a length before its ratio is used.
     pub min_blocks: u32,
 }
 
@@ -28,8 +32,10 @@ impl Default for RowNoiseConfig {
         Self {
             enabled: true,
             window_s: 120.0,
-            block_s: 2.0,
-            max_factor: 400.0,
+            block_s: 1.0,
+            long_block_s: 8.0,
+            long_window_s: 400.0,
+            max_factor: 1000.0,
             min_blocks: 10,
         }
     }
@@ -46,73 +52,139 @@ pub struct RowNoiseReport {
     /// 1 when the row's total noise model is right; well above 1 = the car
     /// violates the model more than the filter assumes).
     pub mean_nis_row: [f64; 3],
-    /// Blocks measured so far.
+    /// Short blocks measured so far.
     pub blocks: u64,
+}
+
+/// Batch means over blocks of one length, eq. (L.10b).
+#[derive(Debug, Clone, Copy)]
+struct Blocks {
+    len_s: f64,
+    window_s: f64,
+    /// EWMA over blocks of `n (mean r)^2 - mean hph` per row.
+    mean_sq: [f64; 3],
+    /// EWMA over blocks of the white part `mean r^2 - mean hph`.
+    white: [f64; 3],
+    acc_r: [f64; 3],
+    acc_r2: [f64; 3],
+    acc_h: [f64; 3],
+    acc_n: u32,
+    acc_t0: f64,
+    blocks: u64,
+}
+
+impl Blocks {
+    fn new(len_s: f64, window_s: f64) -> Self {
+        Self {
+            len_s,
+            window_s,
+            mean_sq: [0.0; 3],
+            white: [0.0; 3],
+            acc_r: [0.0; 3],
+            acc_r2: [0.0; 3],
+            acc_h: [0.0; 3],
+            acc_n: 0,
+            acc_t0: f64::NAN,
+            blocks: 0,
+        }
+    }
+
+    fn push(&mut self, t_s: f64, gap: bool, r: &[f64; 3], hph: &[f64; 3]) {
+        if gap || !(t_s - self.acc_t0 < self.len_s) {
+            self.close();
+            self.acc_t0 = t_s;
+        }
+        for i in 0..3 {
+            self.acc_r[i] += r[i];
+            self.acc_r2[i] += r[i] * r[i];
+            self.acc_h[i] += hph[i];
+        }
+        self.acc_n += 1;
+    }
+
+    /// A block ends: its batch mean feeds (L.10b). Blocks with fewer than
+    /// half the samples of a full one at 100 Hz (cut by a gap) are dropped.
+    fn close(&mut self) {
+        let n = f64::from(self.acc_n);
+        if n >= 0.5 * self.len_s * 100.0 {
+            let b = 1.0 / (self.window_s / self.len_s).max(1.0);
+            let w = if self.blocks == 0 { 1.0 } else { b };
+            for i in 0..3 {
+                let m = self.acc_r[i] / n;
+                let h = self.acc_h[i] / n;
+                // The state part is the same in every sample of a block (its
+                // error is constant there): n m^2 holds n h of it.
+                let ms = (n * m * m - n * h).max(0.0);
+                let white = (self.acc_r2[i] / n - h).max(0.0);
+                self.mean_sq[i] += w * (ms - self.mean_sq[i]);
+                self.white[i] += w * (white - self.white[i]);
+            }
+            self.blocks += 1;
+        }
+        self.acc_r = [0.0; 3];
+        self.acc_r2 = [0.0; 3];
+        self.acc_h = [0.0; 3];
+        self.acc_n = 0;
+    }
 }
 
 /// Running statistics of the row residuals.
 #[derive(Debug, Clone)]
 pub struct RowNoise {
     cfg: RowNoiseConfig,
-    /// Configured white variances (floors), (m/s)^2.
+    /// Configured white variances, (m/s)^2.
     floor: [f64; 3],
     /// EWMA of `r^2 - hph` per row.
     white: [f64; 3],
     /// EWMA of `r^2 / S` per row.
     nis: [f64; 3],
-    /// EWMA of `n (mean r)^2 - mean hph` over blocks, per row.
-    block: [f64; 3],
-    /// EWMA of the white part over blocks (same weights as `block`).
-    block_white: [f64; 3],
-    acc_r: [f64; 3],
-    acc_r2: [f64; 3],
-    acc_h: [f64; 3],
-    acc_n: u32,
-    acc_t0: f64,
+    scales: [Blocks; 2],
     last_t: f64,
-    blocks: u64,
     seen: u64,
 }
 
 impl RowNoise {
     /// New, with the configured white sigmas of the rows (lateral, forward, vertical).
     pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3]) -> Self {
-        let floor = sigma.map(|s| s * s);
         Self {
             cfg,
-            floor,
-            white: floor,
+            floor: sigma.map(|s| s * s),
+            white: [0.0; 3],
             nis: [1.0; 3],
-            block: floor,
-            block_white: floor,
-            acc_r: [0.0; 3],
-            acc_r2: [0.0; 3],
-            acc_h: [0.0; 3],
-            acc_n: 0,
-            acc_t0: f64::NAN,
+            scales: [
+                Blocks::new(cfg.block_s, cfg.window_s),
+                Blocks::new(cfg.long_block_s, cfg.long_window_s),
+            ],
             last_t: f64::NAN,
-            blocks: 0,
             seen: 0,
         }
     }
 
     /// Variance of row `i` for the next update, (m/s)^2, eq. (L.10c):
-    /// `max(floor_i, white_i) * factor_i`. `floor_i` is the row's configured
-    /// white variance at this reading (the LDV row's depends on speed).
+    /// `max(floor_i, white_i * factor_i)`, the measured noise power of the
+    /// row, never below `floor_i`, the row's configured white variance at
+    /// this reading (the LDV row's depends on speed).
     pub fn variance(&self, i: usize, floor_i: f64) -> f64 {
         if !self.cfg.enabled {
             return floor_i;
         }
-        floor_i.max(self.white[i]) * self.factor(i)
+        floor_i.max(self.white[i].max(0.0) * self.factor(i))
     }
 
-    /// Integrated correlation factor of row `i`, eq. (L.10b).
+    /// Integrated correlation factor of row `i`, eq. (L.10b): the larger of
+    /// the short and the long blocks' batch-mean ratios.
     pub fn factor(&self, i: usize) -> f64 {
-        if !self.cfg.enabled || self.blocks < u64::from(self.cfg.min_blocks) {
+        if !self.cfg.enabled {
             return 1.0;
         }
-        let den = self.block_white[i].max(self.floor[i]).max(1e-12);
-        (self.block[i] / den).clamp(1.0, self.cfg.max_factor)
+        let mut f: f64 = 1.0;
+        for b in &self.scales {
+            if b.blocks >= u64::from(self.cfg.min_blocks) {
+                let den = b.white[i].max(1e-3 * self.floor[i]).max(1e-12);
+                f = f.max(b.mean_sq[i] / den);
+            }
+        }
+        f.min(self.cfg.max_factor)
     }
 
     /// Take one update's residuals `r` and the state part `hph` of their
@@ -123,54 +195,26 @@ impl RowNoise {
         if !self.cfg.enabled || !t_s.is_finite() {
             return;
         }
-        let rate_hz = 100.0;
-        let a = 1.0 / (self.cfg.window_s * rate_hz).max(1.0);
+        let ok = (0..3).all(|i| r[i].is_finite() && hph[i].is_finite() && s[i] > 0.0);
+        if !ok {
+            return;
+        }
+        let rc: [f64; 3] = std::array::from_fn(|i| {
+            let lim = 3.0 * s[i].sqrt();
+            r[i].clamp(-lim, lim)
+        });
+        let a = 1.0 / (self.cfg.window_s * 100.0).max(1.0);
+        let w = if self.seen == 0 { 1.0 } else { a };
+        for i in 0..3 {
+            self.white[i] += w * ((rc[i] * rc[i] - hph[i]) - self.white[i]);
+            self.nis[i] += w * (rc[i] * rc[i] / s[i] - self.nis[i]);
+        }
         let gap = !(t_s - self.last_t <= 0.2);
-        if gap || t_s - self.acc_t0 >= self.cfg.block_s {
-            self.close_block();
-            self.acc_t0 = t_s;
+        for b in &mut self.scales {
+            b.push(t_s, gap, &rc, hph);
         }
         self.last_t = t_s;
-        for i in 0..3 {
-            let lim = 3.0 * s[i].max(0.0).sqrt();
-            let ri = r[i].clamp(-lim, lim);
-            if !(ri.is_finite() && hph[i].is_finite() && s[i] > 0.0) {
-                continue;
-            }
-            let w = if self.seen == 0 { 1.0 } else { a };
-            self.white[i] += w * ((ri * ri - hph[i]) - self.white[i]);
-            self.nis[i] += w * (ri * ri / s[i] - self.nis[i]);
-            self.acc_r[i] += ri;
-            self.acc_r2[i] += ri * ri;
-            self.acc_h[i] += hph[i];
-        }
-        self.acc_n += 1;
         self.seen += 1;
-    }
-
-    /// A block ends: its batch mean feeds (L.10b). Blocks shorter than half
-    /// the block length (cut by a gap) are dropped.
-    fn close_block(&mut self) {
-        let n = f64::from(self.acc_n);
-        let full = self.cfg.block_s * 100.0;
-        if n >= 0.5 * full {
-            let b = 1.0 / (self.cfg.window_s / self.cfg.block_s).max(1.0);
-            let w = if self.blocks == 0 { 1.0 } else { b };
-            for i in 0..3 {
-                let m = self.acc_r[i] / n;
-                let h = self.acc_h[i] / n;
-                let white = self.acc_r2[i] / n - h;
-                // The state part is the same in every sample of a block (its
-                // error is constant there): n m^2 holds n h of it.
-                self.block[i] += w * ((n * m * m - n * h).max(0.0) - self.block[i]);
-                self.block_white[i] += w * (white.max(0.0) - self.block_white[i]);
-            }
-            self.blocks += 1;
-        }
-        self.acc_r = [0.0; 3];
-        self.acc_r2 = [0.0; 3];
-        self.acc_h = [0.0; 3];
-        self.acc_n = 0;
     }
 
     /// The current picture.
@@ -179,7 +223,7 @@ impl RowNoise {
             white_sigma_mps: std::array::from_fn(|i| self.white[i].max(0.0).sqrt()),
             factor: std::array::from_fn(|i| self.factor(i)),
             mean_nis_row: self.nis,
-            blocks: self.blocks,
+            blocks: self.scales[0].blocks,
         }
     }
 }
@@ -199,6 +243,8 @@ mod tests {
             RowNoiseConfig {
                 window_s: 2000.0,
                 block_s: 10.0,
+                long_block_s: 20.0,
+                long_window_s: 4000.0,
                 ..Default::default()
             },
             [0.001; 3],

@@ -37,8 +37,10 @@ fn truth(opt: &MeasOptions) -> Truth {
         } else {
             0.0
         },
-        slip_lag: if opt.car_states { 1.2e-3 } else { 0.0 },
-        pitch_lag: if opt.car_states { 4e-4 } else { 0.0 },
+        slip_mid: if opt.car_states { 1.2e-3 } else { 0.0 },
+        slip_slow: if opt.car_states { -4e-4 } else { 0.0 },
+        pitch_mid: if opt.car_states { 4e-4 } else { 0.0 },
+        pitch_slow: if opt.car_states { -2e-4 } else { 0.0 },
         roll_axis: if opt.car_states { 0.3 } else { 0.0 },
         pitch_centre: if opt.car_states { 1.1 } else { 0.0 },
     };
@@ -55,8 +57,8 @@ fn truth(opt: &MeasOptions) -> Truth {
             w_ie_n,
             reading_mps: y,
             accel_fwd_mps2: 0.8,
-            accel_lat_rate_mps3: -1.3,
-            accel_fwd_rate_mps3: 0.6,
+            accel_lat_lp_mps2: [-1.3, 0.7],
+            accel_fwd_lp_mps2: [0.5, 0.2],
         },
         &cal,
         opt,
@@ -87,10 +89,12 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
     cal.l_mg_z -= dx[idx::L_MG_Z];
     cal.slip -= dx[idx::SLIP];
     cal.pitch_c -= dx[idx::PITCH_C];
-    cal.slip_lag -= dx[idx::SLIP_LAG];
+    cal.slip_mid -= dx[idx::SLIP_MID];
+    cal.slip_slow -= dx[idx::SLIP_SLOW];
     cal.roll_axis -= dx[idx::ROLL_AXIS];
     cal.pitch_centre -= dx[idx::PITCH_CTR];
-    cal.pitch_lag -= dx[idx::PITCH_LAG];
+    cal.pitch_mid -= dx[idx::PITCH_MID];
+    cal.pitch_slow -= dx[idx::PITCH_SLOW];
     let v_n = t.v_n + dx.fixed_rows::<3>(at(idx::VEL));
     measure(
         &MeasInput {
@@ -100,8 +104,8 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
             w_ie_n: t.w_ie_n,
             reading_mps: t.y,
             accel_fwd_mps2: 0.8,
-            accel_lat_rate_mps3: -1.3,
-            accel_fwd_rate_mps3: 0.6,
+            accel_lat_lp_mps2: [-1.3, 0.7],
+            accel_fwd_lp_mps2: [0.5, 0.2],
         },
         &cal,
         opt,
@@ -123,8 +127,8 @@ fn check(opt: MeasOptions) {
             w_ie_n: t.w_ie_n,
             reading_mps: t.y,
             accel_fwd_mps2: 0.8,
-            accel_lat_rate_mps3: -1.3,
-            accel_fwd_rate_mps3: 0.6,
+            accel_lat_lp_mps2: [-1.3, 0.7],
+            accel_fwd_lp_mps2: [0.5, 0.2],
         },
         &t.cal,
         &opt,

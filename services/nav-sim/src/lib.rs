@@ -8,6 +8,7 @@
 
 pub mod car;
 pub mod drives;
+pub mod family;
 pub mod profile;
 pub mod replay;
 pub mod sensors;

@@ -1,0 +1,93 @@
+//! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
+//! "Honesty by Monte-Carlo"):
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED]`.
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_sim::family::{self, Car};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let get = |k: &str, d: &str| -> String {
+        args.iter()
+            .position(|a| a == k)
+            .and_then(|i| args.get(i + 1).cloned())
+            .unwrap_or_else(|| d.to_string())
+    };
+    let n_real: u64 = get("realistic", "30").parse().expect("realistic N");
+    let n_ideal: u64 = get("ideal", "10").parse().expect("ideal N");
+    let first: u64 = get("first", "1000").parse().expect("first SEED");
+    let model = get("model", "default");
+    let base = match model.as_str() {
+        "paper" => LdvFilterConfig::paper(),
+        _ => LdvFilterConfig::default(),
+    };
+    let jobs: Vec<(u64, Car)> = (0..n_real)
+        .map(|i| (first + i, Car::Realistic))
+        .chain((0..n_ideal).map(|i| (first + 500 + i, Car::Ideal)))
+        .collect();
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let out = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&(seed, car)) = jobs.get(i) else { break };
+                let r = family::run(seed, car, base);
+                let z: Vec<String> = (0..9).map(|k| format!("{:+.1}", r.err[k] / r.sigma[k])).collect();
+                println!(
+                    "seed {seed} {car:?}: {:.1} km, {} upd {} gated {} zupt | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.1} mm dl_x {:+.1} mm | z {}",
+                    r.distance_m / 1e3,
+                    r.updates,
+                    r.gated,
+                    r.zupts,
+                    r.err[2],
+                    r.err[0].to_degrees(),
+                    r.err[1].to_degrees(),
+                    r.err[4] * 1e3,
+                    r.err[8] * 1e3,
+                    z.join(" ")
+                );
+                let rn = r.state.row_noise;
+                let cs = r.state.car_sigma;
+                let c = r.state.cal.car_array();
+                println!(
+                    "    rows white {:.4?} m/s factor {:.1?} nis {:.2?} | car states {:?} +/- {:?}",
+                    rn.white_sigma_mps, rn.factor, rn.mean_nis_row, c, cs
+                );
+                out.lock().unwrap().push(r);
+            });
+        }
+    });
+    let mut runs = out.into_inner().unwrap();
+    runs.sort_by_key(|r| r.seed);
+    for (label, set) in [
+        (
+            "realistic",
+            runs.iter()
+                .filter(|r| r.car == Car::Realistic)
+                .cloned()
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "ideal",
+            runs.iter()
+                .filter(|r| r.car == Car::Ideal)
+                .cloned()
+                .collect(),
+        ),
+        ("all", runs.clone()),
+    ] {
+        if set.is_empty() {
+            continue;
+        }
+        println!(
+            "== {label} ({} runs, model {model})\n{}",
+            set.len(),
+            family::table(&set)
+        );
+        let v = family::verdict(&set, true);
+        for b in &v.bad {
+            println!("  FAIL {b}");
+        }
+    }
+}

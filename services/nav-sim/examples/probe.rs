@@ -1,0 +1,58 @@
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_sim::family::{self, Car};
+use nav_sim::{drives, simulate};
+fn main() {
+    let seed: u64 = std::env::args().nth(1).unwrap().parse().unwrap();
+    let what = std::env::args().nth(2).unwrap_or_default();
+    let mut cfg = family::sim_config(seed, Car::Realistic);
+    let d = &mut cfg.dynamics;
+    for w in what.split(',') {
+        match w {
+            "noslip" => d.slip_rad_per_mps2 = 0.0,
+            "nolag" => d.slip_lag_s = 0.0,
+            "noroll" => d.roll_rad_per_mps2 = 0.0,
+            "noaxis" => d.roll_axis_below_m = 0.0,
+            "nopitch" => d.pitch_rad_per_mps2 = 0.0,
+            "nopc" => {
+                d.pitch_centre_fwd_m = 0.0;
+                d.pitch_centre_below_m = 0.0
+            }
+            "noroad" => d.road = Default::default(),
+            "nocamber" => d.road.camber_rms_rad = 0.0,
+            "noheave" => d.road.heave_rms_mps = 0.0,
+            "nolat" => d.road.lateral_rms_mps = 0.0,
+            "norr" => {
+                d.road.roll_rms_rad = 0.0;
+                d.road.pitch_rms_rad = 0.0
+            }
+            _ => {}
+        }
+    }
+    println!("{:?}", cfg.dynamics.describe());
+    let prof = drives::town_drive(seed, 900.0, 1500.0, 0.0);
+    let rec = simulate(&prof, &cfg);
+    let mut ins = nav_core::InsConfig::new(rec.config.start);
+    ins.static_s = 900.0;
+    ins.coarse_s = 60.0;
+    let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
+        ins,
+        ldv: family::with_mc_prior(LdvFilterConfig::default()),
+    })
+    .unwrap();
+    nav_sim::replay::replay(&rec, &mut nav, |_, _| {});
+    let r = family::judge_state(seed, Car::Realistic, &cfg, nav.state(), rec.distance_m());
+    let z: Vec<String> = (0..9)
+        .map(|k| format!("{}={:+.1}", family::NAMES[k], r.err[k] / r.sigma[k]))
+        .collect();
+    println!(
+        "{what}: l_bg_y err {:+.2} mm sigma {:.2} mm | {}",
+        r.err[4] * 1e3,
+        r.sigma[4] * 1e3,
+        z.join(" ")
+    );
+    println!(
+        "car {:?} +/- {:?}",
+        r.state.cal.car_array(),
+        r.state.car_sigma
+    );
+}

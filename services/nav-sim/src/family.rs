@@ -1,0 +1,285 @@
+//! Monte-Carlo over the family of cars (`docs/ldv-filter.md`, "Honesty by
+//! Monte-Carlo"): per seed a town drive, a car (ideal or realistic, every
+//! parameter drawn from its range), random IMU biases and noise, and a true
+//! calibration drawn from the filter's prior, run through the navigator and
+//! judged against the truth with the rules of the test tier.
+use crate::{drives, simulate, ImuErrors, SimConfig, VehicleDynamics};
+use nav_core::calib::{CalibrationSigma, LdvCalibration, ROLL_AXIS_PRIOR};
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_core::navigator::NavigatorState;
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// Names of the judged quantities: the 8 calibration states, then
+/// `l_mg_x - l_bg_x` (what the forward row sees in yaw).
+pub const NAMES: [&str; 9] = [
+    "phi_x",
+    "phi_z",
+    "dk",
+    "l_bg_x",
+    "l_bg_y",
+    "l_bg_z",
+    "l_mg_x",
+    "l_mg_z",
+    "l_mg_x-l_bg_x",
+];
+/// The strongly observed quantities, bounded on every run.
+pub const STRONG: [usize; 5] = [0, 1, 2, 4, 8];
+/// Tight bounds of the strong ones (rad, rad, 1, m, m) by index of [`NAMES`].
+pub fn tight_bound(i: usize) -> f64 {
+    match i {
+        0 | 1 => 0.005f64.to_radians(),
+        2 => 3e-5,
+        _ => 0.005,
+    }
+}
+
+/// The prior the truth is drawn from (around the paper's values).
+pub fn mc_prior_sigma() -> CalibrationSigma {
+    CalibrationSigma {
+        phi: 0.5f64.to_radians(),
+        dk: 1e-3,
+        lever: 0.1,
+        ..CalibrationSigma::default()
+    }
+}
+
+/// Which car.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Car {
+    /// The NHC holds exactly at O_g (roll in turns about O_g).
+    Ideal,
+    /// [`VehicleDynamics::realistic`].
+    Realistic,
+}
+
+/// One run's outcome.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Seed.
+    pub seed: u64,
+    /// Car.
+    pub car: Car,
+    /// Error (estimate - truth) of each quantity of [`NAMES`].
+    pub err: [f64; 9],
+    /// Its 1 sigma.
+    pub sigma: [f64; 9],
+    /// Reported converged (never for the combination).
+    pub converged: [bool; 9],
+    /// LDV/NHC updates.
+    pub updates: u64,
+    /// Gated.
+    pub gated: u64,
+    /// ZUPTs.
+    pub zupts: u64,
+    /// The final navigator state.
+    pub state: NavigatorState,
+    /// Drive length, m.
+    pub distance_m: f64,
+}
+
+/// The simulation of run `seed` with the true calibration drawn from
+/// [`mc_prior_sigma`] around the paper's values.
+pub fn sim_config(seed: u64, car: Car) -> SimConfig {
+    let mut cfg = SimConfig::paper(seed);
+    cfg.imu = ImuErrors::navigation_grade_random(seed);
+    let sig = mc_prior_sigma();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5452_5554);
+    let mut g = || -> f64 { StandardNormal.sample(&mut rng) };
+    cfg.ldv.phi_x += sig.phi * g();
+    cfg.ldv.phi_z += sig.phi * g();
+    cfg.ldv.dk += sig.dk * g();
+    for i in 0..3 {
+        cfg.l_bg_m[i] += sig.lever * g();
+    }
+    cfg.l_mg_m[0] += sig.lever * g();
+    cfg.l_mg_m[2] += sig.lever * g();
+    if car == Car::Realistic {
+        cfg.dynamics = VehicleDynamics::realistic(seed);
+    }
+    cfg
+}
+
+/// The filter's prior for these runs: mean the paper's values, sigma
+/// [`mc_prior_sigma`], on top of `base` (the model under test).
+pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
+    let n = SimConfig::paper(0);
+    let roll_axis = base.prior.roll_axis;
+    base.prior = LdvCalibration {
+        phi_x: n.ldv.phi_x,
+        phi_z: n.ldv.phi_z,
+        dk: n.ldv.dk,
+        l_bg_m: n.l_bg_m,
+        l_mg_x: n.l_mg_m[0],
+        l_mg_z: n.l_mg_m[2],
+        roll_axis,
+        ..LdvCalibration::default()
+    };
+    let car = base.prior_sigma;
+    base.prior_sigma = CalibrationSigma {
+        roll_axis: if base.meas.car_states {
+            ROLL_AXIS_PRIOR.1
+        } else {
+            car.roll_axis
+        },
+        ..mc_prior_sigma()
+    };
+    base
+}
+
+/// Run seed `seed` of `car` through a navigator with `ldv` (its prior
+/// replaced by [`with_mc_prior`]): 15 min static, ~25 min of town driving.
+pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig) -> RunResult {
+    let cfg = sim_config(seed, car);
+    let roll = if car == Car::Ideal {
+        0.4f64.to_radians()
+    } else {
+        0.0
+    };
+    let prof = drives::town_drive(seed, 900.0, 1500.0, roll);
+    let rec = simulate(&prof, &cfg);
+    let mut ins = nav_core::InsConfig::new(rec.config.start);
+    ins.static_s = 900.0;
+    ins.coarse_s = 60.0;
+    let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
+        ins,
+        ldv: with_mc_prior(ldv),
+    })
+    .expect("valid configuration");
+    crate::replay::replay(&rec, &mut nav, |_, _| {});
+    let st = nav.state();
+    judge_state(seed, car, &cfg, st, rec.distance_m())
+}
+
+/// Errors and sigmas of a final state against the truth of `cfg`.
+pub fn judge_state(
+    seed: u64,
+    car: Car,
+    cfg: &SimConfig,
+    st: NavigatorState,
+    distance_m: f64,
+) -> RunResult {
+    let t = cfg.true_calibration();
+    let e = st.cal.as_array();
+    let mut err = [0.0; 9];
+    let mut sigma = [0.0; 9];
+    let mut converged = [false; 9];
+    for i in 0..8 {
+        err[i] = e[i] - t[i];
+        sigma[i] = st.cal_sigma[i];
+        converged[i] = st.converged[i];
+    }
+    err[8] = (e[6] - e[3]) - (t[6] - t[3]);
+    let c = &st.cal_cov;
+    sigma[8] = (c[(6, 6)] + c[(3, 3)] - 2.0 * c[(3, 6)]).max(0.0).sqrt();
+    RunResult {
+        seed,
+        car,
+        err,
+        sigma,
+        converged,
+        updates: st.counters.updates,
+        gated: st.counters.rejected,
+        zupts: st.counters.zupts,
+        state: st,
+        distance_m,
+    }
+}
+
+/// The verdict over a set of runs, with the tier's rules (issue #14 step 4).
+#[derive(Debug, Clone, Default)]
+pub struct Verdict {
+    /// Violations (empty = pass).
+    pub bad: Vec<String>,
+    /// Mean (err/sigma)^2 per quantity.
+    pub mean_z2: [f64; 9],
+    /// Mean err/sigma per quantity (bias).
+    pub mean_z: [f64; 9],
+    /// (quantity, run) pairs outside 3 sigma, of all pairs.
+    pub outside3: (usize, usize),
+    /// Largest |err|/sigma per quantity.
+    pub max_z: [f64; 9],
+}
+
+/// Judge `runs`: strong quantities inside `scale` x the tight bounds
+/// (`scale` 2 for realistic cars, 1 for ideal), every quantity inside 4
+/// sigma, at most 1 % of pairs outside 3 sigma, no converged flag on an error
+/// over 4 sigma, mean (err/sigma)^2 in [0.5, 1.5] where `z2_rule`.
+pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
+    let mut v = Verdict::default();
+    let n = runs.len() as f64;
+    let mut pairs = 0;
+    for r in runs {
+        let scale = if r.car == Car::Realistic { 2.0 } else { 1.0 };
+        for i in 0..9 {
+            let z = r.err[i] / r.sigma[i];
+            v.mean_z2[i] += z * z / n;
+            v.mean_z[i] += z / n;
+            v.max_z[i] = v.max_z[i].max(z.abs());
+            pairs += 1;
+            if z.abs() > 3.0 {
+                v.outside3.0 += 1;
+            }
+            if z.abs() > 4.0 || !z.is_finite() {
+                v.bad.push(format!(
+                    "seed {} {:?}: {} error at {z:+.1} sigma",
+                    r.seed, r.car, NAMES[i]
+                ));
+            }
+            if r.converged[i] && z.abs() > 4.0 {
+                v.bad.push(format!(
+                    "seed {} {:?}: {} converged with error at {z:+.1} sigma",
+                    r.seed, r.car, NAMES[i]
+                ));
+            }
+            if STRONG.contains(&i) && r.err[i].abs() > scale * tight_bound(i) {
+                v.bad.push(format!(
+                    "seed {} {:?}: {} error {:.3e} beyond {scale} x bound {:.1e}",
+                    r.seed,
+                    r.car,
+                    NAMES[i],
+                    r.err[i],
+                    tight_bound(i)
+                ));
+            }
+        }
+    }
+    v.outside3.1 = pairs;
+    if v.outside3.0 as f64 > 0.01 * pairs as f64 {
+        v.bad.push(format!(
+            "{} of {pairs} pairs outside 3 sigma (> 1 %)",
+            v.outside3.0
+        ));
+    }
+    if z2_rule {
+        for i in 0..9 {
+            if !(0.5..=1.5).contains(&v.mean_z2[i]) {
+                v.bad.push(format!(
+                    "{}: mean (err/sigma)^2 {:.2} outside [0.5, 1.5]",
+                    NAMES[i], v.mean_z2[i]
+                ));
+            }
+        }
+    }
+    v
+}
+
+/// A table of a run set: per quantity mean z^2, mean z, max |z|.
+pub fn table(runs: &[RunResult]) -> String {
+    let v = verdict(runs, false);
+    let mut s = format!(
+        "{:<14} {:>9} {:>9} {:>9}\n",
+        "quantity", "mean z^2", "mean z", "max |z|"
+    );
+    for i in 0..9 {
+        s += &format!(
+            "{:<14} {:>9.2} {:>+9.2} {:>9.2}\n",
+            NAMES[i], v.mean_z2[i], v.mean_z[i], v.max_z[i]
+        );
+    }
+    s += &format!(
+        "pairs outside 3 sigma: {} of {}\n",
+        v.outside3.0, v.outside3.1
+    );
+    s
+}
