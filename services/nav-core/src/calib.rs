@@ -66,11 +66,16 @@ pub struct LdvCalibration {
     pub roll_axis: f64,
     /// Pitch centre ahead of O_g, m (L.3a).
     pub pitch_centre: f64,
+    /// Body roll per lateral acceleration, rad per m/s^2 (L.3a).
+    pub roll_gain: f64,
+    /// Roll axis to the right of O_g, m (L.3a).
+    pub roll_axis_right: f64,
 }
 
 impl LdvCalibration {
     /// The car states in [`crate::idx::CAR`] order: slip, pitch compliance,
-    /// slip mid, roll axis, pitch centre, pitch mid, slip slow, pitch slow.
+    /// slip mid, roll axis, pitch centre, pitch mid, slip slow, pitch slow,
+    /// roll gain, roll axis right.
     pub fn car_array(&self) -> [f64; crate::idx::N_CAR] {
         [
             self.slip,
@@ -81,6 +86,8 @@ impl LdvCalibration {
             self.pitch_mid,
             self.slip_slow,
             self.pitch_slow,
+            self.roll_gain,
+            self.roll_axis_right,
         ]
     }
 
@@ -117,6 +124,11 @@ impl LdvCalibration {
 /// is what the vertical lever arms' sigma honestly rests on.
 pub const ROLL_AXIS_PRIOR: (f64, f64) = (0.25, 0.15);
 
+/// Prior sigma of the roll axis's offset to the right of O_g, m (mean 0):
+/// suspension asymmetry and load move a real car's roll axis sideways by a
+/// few centimetres; the vertical row sees it exactly as it sees `l_bg_x`.
+pub const ROLL_AXIS_RIGHT_SIGMA: f64 = 0.03;
+
 /// 1-sigma of the prior of each calibration parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CalibrationSigma {
@@ -139,6 +151,11 @@ pub struct CalibrationSigma {
     pub roll_axis: f64,
     /// Pitch centre ahead of O_g, m (car states).
     pub pitch_centre: f64,
+    /// Body roll per lateral acceleration, rad per m/s^2 (car states).
+    pub roll_gain: f64,
+    /// Roll axis to the right of O_g, m (car states): the spread of real
+    /// cars' roll-axis geometry, which the right lever arms are only seen with.
+    pub roll_axis_right: f64,
 }
 
 impl Default for CalibrationSigma {
@@ -153,6 +170,8 @@ impl Default for CalibrationSigma {
             pitch_lagged: 0.5f64.to_radians(),
             roll_axis: ROLL_AXIS_PRIOR.1,
             pitch_centre: 2.0,
+            roll_gain: 1.0f64.to_radians(),
+            roll_axis_right: ROLL_AXIS_RIGHT_SIGMA,
         }
     }
 }

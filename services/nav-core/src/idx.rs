@@ -60,16 +60,21 @@ pub const SLIP_SLOW: usize = 29;
 /// Car state: pitch gain on the forward acceleration through the 0.2 s
 /// low-pass (rad per m/s^2), eq. (L.3a).
 pub const PITCH_SLOW: usize = 30;
+/// Car state: body roll per lateral acceleration (rad per m/s^2), through
+/// which the slip velocity is seen, eq. (L.3a).
+pub const ROLL_GAIN: usize = 31;
+/// Car state: roll axis to the right of O_g (m), eq. (L.3a).
+pub const ROLL_AXIS_Y: usize = 32;
 /// Total number of states of the calibration filter: the paper's 23 plus the
-/// eight car states (an option that is off keeps zero variance and no H
+/// ten car states (an option that is off keeps zero variance and no H
 /// entries, so the filter is then the paper's 23-state one).
-pub const N: usize = 31;
+pub const N: usize = 33;
 /// The car states (slip, pitch compliance, slip mid, roll axis, pitch
-/// centre, pitch mid, slip slow, pitch slow),
+/// centre, pitch mid, slip slow, pitch slow, roll gain, roll axis right),
 /// [`crate::calib::LdvCalibration::car_array`] order.
-pub const CAR: Range<usize> = 23..31;
+pub const CAR: Range<usize> = 23..33;
 /// Number of car states.
-pub const N_CAR: usize = 8;
+pub const N_CAR: usize = 10;
 /// The 8 calibration states of the paper, in its order.
 pub const CAL: Range<usize> = 15..23;
 /// Number of paper calibration states.

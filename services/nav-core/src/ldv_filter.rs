@@ -198,6 +198,8 @@ impl LdvFilter {
                 set(idx::PITCH_CTR, s.pitch_centre);
                 set(idx::PITCH_MID, s.pitch_lagged);
                 set(idx::PITCH_SLOW, s.pitch_lagged);
+                set(idx::ROLL_GAIN, s.roll_gain);
+                set(idx::ROLL_AXIS_Y, s.roll_axis_right);
             }
         }
         if let Some(c) = &cfg.prior_cov {
@@ -340,6 +342,8 @@ impl LdvFilter {
         c.pitch_centre += dx[idx::PITCH_CTR];
         c.pitch_mid += dx[idx::PITCH_MID];
         c.pitch_slow += dx[idx::PITCH_SLOW];
+        c.roll_gain += dx[idx::ROLL_GAIN];
+        c.roll_axis_right += dx[idx::ROLL_AXIS_Y];
     }
 
     /// Full covariance at the latest epoch (completes a waiting propagation).

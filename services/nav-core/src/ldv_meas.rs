@@ -141,10 +141,15 @@ pub fn measure_with(
             let v = y / sf - (w[2] * lx - w[0] * lz);
             let s = if opt.slip_state { cal.slip } else { 0.0 };
             let cp = if opt.pitch_state { cal.pitch_c } else { 0.0 };
-            let (hr, dp) = if opt.car_states {
-                (cal.roll_axis, cal.pitch_centre)
+            let (hr, yr, dp, cr) = if opt.car_states {
+                (
+                    cal.roll_axis,
+                    cal.roll_axis_right,
+                    cal.pitch_centre,
+                    cal.roll_gain,
+                )
             } else {
-                (0.0, 0.0)
+                (0.0, 0.0, 0.0, 0.0)
             };
             let (af, lp, fp) = (
                 inp.accel_fwd_mps2,
@@ -161,34 +166,50 @@ pub fn measure_with(
             } else {
                 (0.0, 0.0)
             };
+            // Slip angle, and the body roll the slip velocity is seen through
+            // (roll gain times the lateral acceleration's 0.15 s low-pass).
+            let beta = s * v * w[2] + beta_lag;
+            let roll = cr * lp[0];
             // (L.3), (L.3a): velocity of O_g (NHC; slip with its lag, roll
-            // about the roll axis, suspension pitch with its lag and about
-            // the pitch centre) plus the lever arm to O_b.
+            // about the roll axis, the slip velocity rolled with the body,
+            // suspension pitch with its lag and about the pitch centre) plus
+            // the lever arm to O_b.
             let u = Vec3::new(
                 s * v * v * w[2] + v * beta_lag + hr * w[1],
                 v,
-                -cp * v * af - v * theta_lag - dp * w[0],
+                v * beta * roll - cp * v * af - v * theta_lag - dp * w[0] + yr * w[1],
             ) + w.cross(&cal.l_bg_m);
-            let a = Vec3::new(2.0 * s * v * w[2] + beta_lag, 1.0, -cp * af - theta_lag);
+            // d(v beta)/dv = beta + v s w_z.
+            let dvb_dv = beta + s * v * w[2];
+            let a = Vec3::new(
+                2.0 * s * v * w[2] + beta_lag,
+                1.0,
+                dvb_dv * roll - cp * af - theta_lag,
+            );
             let dv_dw = nalgebra::RowVector3::new(lz, 0.0, -lx);
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
             g_w[(0, 2)] += s * v * v;
+            g_w[(2, 2)] += s * v * v * roll;
             g_w[(0, 1)] += hr;
             g_w[(2, 0)] -= dp;
+            g_w[(2, 1)] += yr;
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(c_nm * skew(&w)));
             h.set_column(idx::L_MG_X, &(c_nm * a * (-w[2])));
             h.set_column(idx::L_MG_Z, &(c_nm * a * w[0]));
             if opt.slip_state {
-                h.set_column(idx::SLIP, &(c_nm * Vec3::new(v * v * w[2], 0.0, 0.0)));
+                let d = v * v * w[2];
+                h.set_column(idx::SLIP, &(c_nm * Vec3::new(d, 0.0, d * roll)));
             }
             if opt.pitch_state {
                 h.set_column(idx::PITCH_C, &(c_nm * Vec3::new(0.0, 0.0, -v * af)));
             }
             if opt.car_states {
                 let col = |x: f64, z: f64| c_nm * Vec3::new(x, 0.0, z);
-                h.set_column(idx::SLIP_MID, &col(v * lp[0], 0.0));
-                h.set_column(idx::SLIP_SLOW, &col(v * lp[1], 0.0));
+                h.set_column(idx::SLIP_MID, &col(v * lp[0], v * lp[0] * roll));
+                h.set_column(idx::SLIP_SLOW, &col(v * lp[1], v * lp[1] * roll));
+                h.set_column(idx::ROLL_GAIN, &col(0.0, v * beta * lp[0]));
+                h.set_column(idx::ROLL_AXIS_Y, &col(0.0, w[1]));
                 h.set_column(idx::ROLL_AXIS, &col(w[1], 0.0));
                 h.set_column(idx::PITCH_CTR, &col(0.0, -w[0]));
                 h.set_column(idx::PITCH_MID, &col(0.0, -v * fp[0]));

@@ -43,6 +43,8 @@ fn truth(opt: &MeasOptions) -> Truth {
         pitch_slow: if opt.car_states { -2e-4 } else { 0.0 },
         roll_axis: if opt.car_states { 0.3 } else { 0.0 },
         pitch_centre: if opt.car_states { 1.1 } else { 0.0 },
+        roll_gain: if opt.car_states { 0.01 } else { 0.0 },
+        roll_axis_right: if opt.car_states { 0.02 } else { 0.0 },
     };
     let c_nb = c_nb_from_euler(&Euler::from_deg(1.5, -2.0, 35.0));
     let w_ie_n = earth::w_ie_n(28.2f64.to_radians());
@@ -93,6 +95,8 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
     cal.slip_slow -= dx[idx::SLIP_SLOW];
     cal.roll_axis -= dx[idx::ROLL_AXIS];
     cal.pitch_centre -= dx[idx::PITCH_CTR];
+    cal.roll_gain -= dx[idx::ROLL_GAIN];
+    cal.roll_axis_right -= dx[idx::ROLL_AXIS_Y];
     cal.pitch_mid -= dx[idx::PITCH_MID];
     cal.pitch_slow -= dx[idx::PITCH_SLOW];
     let v_n = t.v_n + dx.fixed_rows::<3>(at(idx::VEL));

@@ -51,6 +51,13 @@ fn main() {
         z.join(" ")
     );
     println!(
+        "l_bg_x err {:+.1} mm sigma {:.1} mm; l_bg_z err {:+.1} sigma {:.1} mm",
+        r.err[3] * 1e3,
+        r.sigma[3] * 1e3,
+        r.err[5] * 1e3,
+        r.sigma[5] * 1e3
+    );
+    println!(
         "car {:?} +/- {:?}",
         r.state.cal.car_array(),
         r.state.car_sigma

@@ -39,6 +39,8 @@ pub struct VehicleDynamics {
     pub roll_damping: f64,
     /// Roll axis below O_g, m.
     pub roll_axis_below_m: f64,
+    /// Roll axis to the right of O_g, m (suspension asymmetry, load).
+    pub roll_axis_right_m: f64,
     /// Deterministic heave (one sine) amplitude while moving, m.
     pub heave_amp_m: f64,
     /// Its frequency, Hz.
@@ -95,6 +97,7 @@ impl VehicleDynamics {
             roll_freq_hz: uni(&mut r, 1.0, 2.0),
             roll_damping: uni(&mut r, 0.3, 0.6),
             roll_axis_below_m: uni(&mut r, 0.1, 0.5),
+            roll_axis_right_m: uni(&mut r, -0.03, 0.03),
             heave_amp_m: 0.0,
             heave_freq_hz: 0.0,
             road: RoadNoise {
@@ -125,6 +128,7 @@ impl VehicleDynamics {
             ("roll_freq_hz", self.roll_freq_hz),
             ("roll_damping", self.roll_damping),
             ("roll_axis_below_m", self.roll_axis_below_m),
+            ("roll_axis_right_m", self.roll_axis_right_m),
             ("heave_amp_m", self.heave_amp_m),
             ("heave_freq_hz", self.heave_freq_hz),
             ("road_heave_rms_mps", self.road.heave_rms_mps),

@@ -101,7 +101,7 @@ pub fn body(m: &Motion, t: f64) -> Body {
     let w_nm_m = c_rm.transpose() * w_nr_r + w_rm_m;
     let (ryc, ryr) = (rot_y(camber), rot_y(roll));
     let g = Vec3::new(0.0, 0.0, d.road.ground_below_m);
-    let a = Vec3::new(0.0, 0.0, d.roll_axis_below_m);
+    let a = Vec3::new(-d.roll_axis_right_m, 0.0, d.roll_axis_below_m);
     let p = Vec3::new(0.0, -d.pitch_centre_fwd_m, d.pitch_centre_below_m);
     let (ex, ey) = (Vec3::x(), Vec3::y());
     let r = (ryc - Mat3::identity()) * g
