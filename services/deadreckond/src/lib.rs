@@ -75,6 +75,10 @@ impl DrService {
             l_mg_z: v[7],
             slip: c.slip_rad_per_mps2,
             pitch_c: c.pitch_c_rad_per_mps2,
+            // The other car states are not in CalibrationMsg (v1): the
+            // lagged terms need fusiond's filtered accelerations, which
+            // deadreckond has in fusiond's compensated velocity instead.
+            ..LdvCalibration::default()
         }
     }
 
@@ -298,6 +302,7 @@ mod tests {
             exact_rotation: true,
             slip_state: false,
             pitch_state: false,
+            car_states: false,
         });
         svc.push_nav(&start_nav());
         // The start epoch (readings before the start are not used).
@@ -339,6 +344,7 @@ mod tests {
             exact_rotation: true,
             slip_state: false,
             pitch_state: false,
+            car_states: false,
         });
         let mut n = start_nav();
         n.source_seq = 3;

@@ -3,6 +3,7 @@
 use crate::FusionError;
 use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvFilterConfig;
+use nav_core::preset::FilterModel;
 use nav_core::navigator::NavigatorConfig;
 use nav_core::{Geodetic, InsConfig};
 use serde::Deserialize;
@@ -27,16 +28,16 @@ pub struct Site {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Filter {
-    /// "carrier-centre" (the paper's) or "traditional".
+    /// "realistic" (default), "paper" (alias "carrier-centre") or "traditional".
     pub model: String,
-    /// Estimate the tyre-slip coefficient.
+    /// With the paper model: estimate the tyre-slip coefficient.
     pub slip_state: bool,
-    /// Estimate the suspension pitch compliance.
+    /// With the paper model: estimate the suspension pitch compliance.
     pub pitch_state: bool,
-    /// Lateral NHC noise, m/s.
-    pub nhc_sigma_lat_mps: f64,
-    /// Vertical NHC noise, m/s.
-    pub nhc_sigma_up_mps: f64,
+    /// Lateral NHC noise (the realistic model's floor), m/s; default the model's.
+    pub nhc_sigma_lat_mps: Option<f64>,
+    /// Vertical NHC noise, m/s; default the model's.
+    pub nhc_sigma_up_mps: Option<f64>,
     /// NIS gate (3 dof).
     pub gate_nis: f64,
     /// No update below this speed, m/s.
@@ -113,11 +114,11 @@ impl Default for Filter {
     fn default() -> Self {
         let d = LdvFilterConfig::default();
         Self {
-            model: "carrier-centre".into(),
+            model: "realistic".into(),
             slip_state: false,
             pitch_state: false,
-            nhc_sigma_lat_mps: d.nhc_sigma_lat_mps,
-            nhc_sigma_up_mps: d.nhc_sigma_up_mps,
+            nhc_sigma_lat_mps: None,
+            nhc_sigma_up_mps: None,
             gate_nis: d.gate_nis,
             min_speed_mps: d.min_speed_mps,
         }
@@ -192,8 +193,12 @@ impl FusionConfig {
         positive("site.static_s", s.static_s)?;
         let f = &self.filter;
         model_kind(&f.model)?;
-        positive("filter.nhc_sigma_lat_mps", f.nhc_sigma_lat_mps)?;
-        positive("filter.nhc_sigma_up_mps", f.nhc_sigma_up_mps)?;
+        if let Some(x) = f.nhc_sigma_lat_mps {
+            positive("filter.nhc_sigma_lat_mps", x)?;
+        }
+        if let Some(x) = f.nhc_sigma_up_mps {
+            positive("filter.nhc_sigma_up_mps", x)?;
+        }
         positive("filter.gate_nis", f.gate_nis)?;
         positive("filter.min_speed_mps", f.min_speed_mps)?;
         let t = &self.timing;
@@ -228,27 +233,30 @@ impl FusionConfig {
         ins.coarse_s = (s.static_s / 15.0).clamp(1.0, 60.0);
         ins.validate()?;
         let f = &self.filter;
-        let model = model_kind(&f.model)?;
-        let mut ldv = LdvFilterConfig::default();
-        ldv.meas.model = model;
-        ldv.meas.slip_state = f.slip_state && model == LdvModelKind::CarrierCentre;
-        ldv.meas.pitch_state = f.pitch_state && model == LdvModelKind::CarrierCentre;
-        ldv.nhc_sigma_lat_mps = f.nhc_sigma_lat_mps;
-        ldv.nhc_sigma_up_mps = f.nhc_sigma_up_mps;
+        let model = filter_model(&f.model)?;
+        let mut ldv = model.config();
+        if model == FilterModel::Paper {
+            ldv.meas.slip_state = f.slip_state;
+            ldv.meas.pitch_state = f.pitch_state;
+        }
+        if let Some(s) = f.nhc_sigma_lat_mps {
+            ldv.nhc_sigma_lat_mps = s;
+        }
+        if let Some(s) = f.nhc_sigma_up_mps {
+            ldv.nhc_sigma_up_mps = s;
+        }
         ldv.gate_nis = f.gate_nis;
         ldv.min_speed_mps = f.min_speed_mps;
         Ok(NavigatorConfig { ins, ldv })
     }
 }
 
-/// The model named in the file.
+/// The model named in the file (nav-core's one parser).
+pub fn filter_model(name: &str) -> Result<FilterModel, FusionError> {
+    name.parse::<FilterModel>().map_err(|e| bad("filter.model", e))
+}
+
+/// The measurement model of the model named in the file.
 pub fn model_kind(name: &str) -> Result<LdvModelKind, FusionError> {
-    match name {
-        "carrier-centre" => Ok(LdvModelKind::CarrierCentre),
-        "traditional" => Ok(LdvModelKind::Traditional),
-        other => Err(bad(
-            "filter.model",
-            format!("'{other}': expected \"carrier-centre\" or \"traditional\""),
-        )),
-    }
+    filter_model(name).map(|m| m.config().meas.model)
 }

@@ -152,7 +152,7 @@ pub fn calibration_msg(
         values: st.cal.as_array(),
         sigma: st.cal_sigma,
         converged_mask: converged_mask(st),
-        slip_rad_per_mps2: st.cal.slip,
+        slip_rad_per_mps2: st.cal.slip_total(),
         pitch_c_rad_per_mps2: st.cal.pitch_c,
         updates: counters.updates,
         rejected: counters.rejected,

@@ -2,9 +2,8 @@
 use crate::plots;
 use crate::run::{feed, progress};
 use anyhow::{Context, Result};
-use nav_core::calib::LdvModelKind;
-use nav_core::ldv_filter::LdvFilterConfig;
 use nav_core::navigator::{Navigator, NavigatorConfig, NavigatorState};
+use nav_core::preset::FilterModel;
 use nav_core::{InsConfig, Phase};
 use nav_io::ImuFormat;
 use serde_json::json;
@@ -23,27 +22,30 @@ pub struct Args {
     /// Static start: position and length.
     #[command(flatten)]
     pub site: crate::site::SiteArgs,
-    /// carrier-centre (the paper's model) | traditional (ref. [13], 21 states).
-    #[arg(long, default_value = "carrier-centre")]
-    pub model: LdvModelKind,
+    /// realistic (default: the paper's 23 states, the car states and the
+    /// measured row noise) | paper (the paper's 23-state filter; alias
+    /// carrier-centre) | traditional (ref. [13], 21 states).
+    #[arg(long, default_value = "realistic")]
+    pub model: FilterModel,
     /// IMU file layout: csv | kfgins.
     #[arg(long, default_value = "csv")]
     pub imu_format: ImuFormat,
-    /// Estimate the tyre-slip coefficient (24th state).
+    /// With --model paper: also estimate the tyre-slip coefficient (24th state).
     #[arg(long)]
     pub slip_state: bool,
-    /// Estimate the suspension pitch compliance (25th state).
+    /// With --model paper: also estimate the suspension pitch compliance (25th state).
     #[arg(long)]
     pub pitch_state: bool,
     /// Use the paper's small-angle misalignment I - [phi x] instead of the exact rotation.
     #[arg(long)]
     pub small_angle: bool,
-    /// Lateral NHC noise, m/s.
-    #[arg(long, default_value_t = 0.02)]
-    pub nhc_sigma_lat: f64,
-    /// Vertical NHC noise, m/s.
-    #[arg(long, default_value_t = 0.02)]
-    pub nhc_sigma_up: f64,
+    /// Lateral NHC noise, m/s (the floor of the measured noise with
+    /// --model realistic; default: the model's, 0.012 or 0.02).
+    #[arg(long)]
+    pub nhc_sigma_lat: Option<f64>,
+    /// Vertical NHC noise, m/s (as --nhc-sigma-lat).
+    #[arg(long)]
+    pub nhc_sigma_up: Option<f64>,
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
@@ -54,22 +56,30 @@ pub fn config(a: &Args) -> NavigatorConfig {
     let mut ins = InsConfig::new(a.site.position());
     ins.static_s = a.site.static_s;
     ins.coarse_s = (a.site.static_s / 15.0).clamp(1.0, 60.0);
-    let mut ldv = LdvFilterConfig::default();
-    ldv.meas.model = a.model;
-    ldv.meas.slip_state = a.slip_state && a.model == LdvModelKind::CarrierCentre;
-    ldv.meas.pitch_state = a.pitch_state && a.model == LdvModelKind::CarrierCentre;
+    let mut ldv = a.model.config();
+    if a.model == FilterModel::Paper {
+        ldv.meas.slip_state = a.slip_state;
+        ldv.meas.pitch_state = a.pitch_state;
+    }
     ldv.meas.exact_rotation = !a.small_angle;
-    ldv.nhc_sigma_lat_mps = a.nhc_sigma_lat;
-    ldv.nhc_sigma_up_mps = a.nhc_sigma_up;
+    if let Some(s) = a.nhc_sigma_lat {
+        ldv.nhc_sigma_lat_mps = s;
+    }
+    if let Some(s) = a.nhc_sigma_up {
+        ldv.nhc_sigma_up_mps = s;
+    }
     NavigatorConfig { ins, ldv }
 }
 
-/// The calibration.json document (docs/formats.md section 6).
+/// The calibration.json document (docs/formats.md section 6): with the
+/// model's name and, for the realistic model, the car states and the row
+/// diagnostics.
 pub fn calibration_json(
     st: &NavigatorState,
-    model: LdvModelKind,
+    model: &str,
     slip_state: bool,
     pitch_state: bool,
+    car_states: bool,
 ) -> serde_json::Value {
     let c = &st.cal;
     let s = &st.cal_sigma;
@@ -79,7 +89,7 @@ pub fn calibration_json(
         .map(|i| (0..8).map(|j| st.cal_cov[(i, j)]).collect())
         .collect();
     let mut v = json!({
-        "model": model.name(),
+        "model": model,
         "dk": c.dk,
         "phi_x_deg": deg(c.phi_x),
         "phi_z_deg": deg(c.phi_z),
@@ -99,11 +109,21 @@ pub fn calibration_json(
     });
     if slip_state {
         v["slip_deg_per_mps2"] = json!(deg(c.slip));
-        v["sigma"]["slip_deg_per_mps2"] = json!(deg(st.slip_sigma));
+        v["sigma"]["slip_deg_per_mps2"] = json!(deg(st.car_sigma[0]));
     }
     if pitch_state {
         v["pitch_compliance_deg_per_mps2"] = json!(deg(c.pitch_c));
-        v["sigma"]["pitch_compliance_deg_per_mps2"] = json!(deg(st.pitch_c_sigma));
+        v["sigma"]["pitch_compliance_deg_per_mps2"] = json!(deg(st.car_sigma[1]));
+    }
+    if car_states {
+        let names = crate::diagnostics::CAR_STATE_NAMES;
+        let vals = c.car_array();
+        let car: serde_json::Map<String, serde_json::Value> = (0..names.len())
+            .map(|i| (names[i].to_string(), json!({"value": vals[i], "sigma": st.car_sigma[i]})))
+            .collect();
+        v["car_states"] = serde_json::Value::Object(car);
+        v["slip_total_deg_per_mps2"] = json!(deg(c.slip_total()));
+        v["diagnostics"] = crate::diagnostics::diagnostics_json(st);
     }
     v
 }
@@ -144,8 +164,8 @@ pub fn run(a: &Args) -> Result<()> {
                 writeln!(
                     hist,
                     "{:.9e},{:.9e}",
-                    st.cal.slip.to_degrees(),
-                    st.slip_sigma.to_degrees()
+                    st.cal.slip_total().to_degrees(),
+                    st.car_sigma[0].to_degrees()
                 )
             });
         if let Err(e) = res {
@@ -168,9 +188,10 @@ pub fn run(a: &Args) -> Result<()> {
     );
     let doc = calibration_json(
         &st,
-        a.model,
-        cfg.ldv.meas.slip_state,
-        cfg.ldv.meas.pitch_state,
+        a.model.name(),
+        cfg.ldv.any_car_state() && cfg.ldv.meas.slip_state,
+        cfg.ldv.any_car_state() && cfg.ldv.meas.pitch_state,
+        cfg.ldv.meas.car_states,
     );
     let json_path = a.out.join("calibration.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&doc)? + "\n")
@@ -181,6 +202,9 @@ pub fn run(a: &Args) -> Result<()> {
     let duration = imu.last().map_or(0.0, |s| s.t_s) - imu.first().map_or(0.0, |s| s.t_s);
     println!("calibration ({}), {} LDV updates, {} gated, {} zero-velocity updates, {} IMU / {} LDV samples rejected", a.model.name(), st.counters.updates, st.counters.rejected, st.counters.zupts, errs.imu, errs.ldv);
     print_table(&st);
+    if cfg.ldv.meas.car_states {
+        crate::diagnostics::print_diagnostics(&st);
+    }
     println!(
         "wrote {}, {}, {}; read {:.1} s, filter {:.1} s ({:.0}x real time)",
         json_path.display(),

@@ -92,13 +92,16 @@ pub fn read_calibration(path: &Path) -> Result<(LdvCalibration, LdvModelKind)> {
         l_bg_m: l_bg.into(),
         l_mg_x: l_mg[0],
         l_mg_z: l_mg[1],
+        // The steady-state slip (the realistic model's three gains summed, or
+        // the paper model's one slip state).
         slip: v
-            .get("slip_deg_per_mps2")
+            .get("slip_total_deg_per_mps2")
+            .or_else(|| v.get("slip_deg_per_mps2"))
             .and_then(Value::as_f64)
             .unwrap_or(0.0)
             .to_radians(),
         // Suspension pitch changes only the vertical velocity; DR is horizontal.
-        pitch_c: 0.0,
+        ..LdvCalibration::default()
     };
     if !cal.is_finite() {
         bail!("{}: non-finite calibration value", path.display());
@@ -145,6 +148,7 @@ pub fn run(a: &Args) -> Result<()> {
         exact_rotation: true,
         slip_state: cal.slip != 0.0,
         pitch_state: false,
+        car_states: false,
     };
     let mut drs: Vec<DeadReckoner> = DrVariant::ALL
         .iter()

@@ -7,6 +7,7 @@
 //! back and the published calibration (the paper's Table 1) and the
 //! dead-reckoning error are compared with the simulator's truth; the offline
 //! `calibrate` on the same files is shown beside it.
+use nav_core::preset::FilterModel;
 use crate::drive::{write_recording, DriveName};
 use anyhow::{ensure, Result};
 use ldvnav::pipeline::{Bins, System};
@@ -169,7 +170,11 @@ pub fn run(a: &Args) -> Result<()> {
     println!("   calibration saved by fusiond: {}", cal_path.display());
 
     if !a.no_offline {
-        println!("\n== offline `ldvnav calibrate` on the same files, for comparison");
+        for model in [FilterModel::Realistic, FilterModel::Paper] {
+        println!(
+            "\n== offline `ldvnav calibrate --model {}` on the same files, for comparison",
+            model.name()
+        );
         let off = crate::cmd_calibrate::Args {
             imu: files.imu.clone(),
             ldv: files.ldv.clone(),
@@ -179,16 +184,17 @@ pub fn run(a: &Args) -> Result<()> {
                 h: cfg.start.h_m,
                 static_s,
             },
-            model: nav_core::calib::LdvModelKind::CarrierCentre,
+            model,
             imu_format: nav_io::ImuFormat::Csv,
             slip_state: false,
             pitch_state: false,
             small_angle: false,
-            nhc_sigma_lat: 0.02,
-            nhc_sigma_up: 0.02,
-            out: a.out.join("offline"),
+            nhc_sigma_lat: None,
+            nhc_sigma_up: None,
+            out: a.out.join(format!("offline-{}", model.name())),
         };
         crate::cmd_calibrate::run(&off)?;
+        }
     }
     println!(
         "\ndemo finished in {:.1} s; outputs under {}",

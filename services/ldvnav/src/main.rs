@@ -6,6 +6,7 @@ mod cmd_calibrate;
 mod cmd_deadreckon;
 mod cmd_demo;
 mod cmd_simulate;
+mod diagnostics;
 mod drive;
 mod plots;
 mod run;

@@ -101,12 +101,15 @@ impl Aided {
         let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
         let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, meas.exact_rotation);
         let c_nm = c_nb * mis[0];
-        let accel_fwd_raw = (c_nm.transpose() * acc_n)[1];
         // (L.3b) the lateral acceleration (reading times the yaw rate, m
-        // axes) through the slip basis, the forward one's smoothed rate.
-        // a_lat = v w_z with v the forward speed of O_g, eq. (L.2).
+        // axes) and the forward acceleration of the SINS through their
+        // bases; a_lat = v w_z with v the forward speed of O_g, eq. (L.2).
+        // (Taking the lever arm's rotational part `w' x l + w x (w x l)` out
+        // of the forward one, with w' from gyro differences, made the tier
+        // worse: its noise is what the pitch gains then fit.)
         let w_m = mis[3] * w_eb_b;
         let cal = &a.filt.cal;
+        let accel_fwd_raw = (c_nm.transpose() * acc_n)[1];
         let v_g = l.speed_mps / (1.0 + cal.dk) - (w_m[2] * cal.l_mg_x - w_m[0] * cal.l_mg_z);
         let accel_lat_lp_mps2 = a.lat_lp.push(l.t_s, v_g * w_m[2], &SLIP_BASIS_S);
         let [f0, f1, f2] = a.fwd_lp.push(l.t_s, accel_fwd_raw, &PITCH_BASIS_S);

@@ -16,6 +16,10 @@ pub use crate::propagate::PMat;
 /// Covariance of the 8 calibration states.
 pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 
+/// Floor of the lateral and vertical NHC rows' noise with the measured row
+/// noise on (L.10c), m/s. The paper's model, without it, uses 20 mm/s.
+pub const NHC_FLOOR_MPS: f64 = 0.012;
+
 /// Configuration of the LDV/NHC aiding and calibration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LdvFilterConfig {
@@ -61,6 +65,8 @@ impl LdvFilterConfig {
         c.meas.pitch_state = false;
         c.meas.car_states = false;
         c.row_noise.enabled = false;
+        c.nhc_sigma_lat_mps = 0.02;
+        c.nhc_sigma_up_mps = 0.02;
         c.prior.roll_axis = 0.0;
         c
     }
@@ -88,8 +94,8 @@ impl Default for LdvFilterConfig {
             },
             ldv_sigma_frac: 1e-3,
             ldv_sigma_floor_mps: 2e-3,
-            nhc_sigma_lat_mps: 0.02,
-            nhc_sigma_up_mps: 0.02,
+            nhc_sigma_lat_mps: NHC_FLOOR_MPS,
+            nhc_sigma_up_mps: NHC_FLOOR_MPS,
             row_noise: RowNoiseConfig::default(),
             gate_nis: 16.27,
             min_speed_mps: 0.5,

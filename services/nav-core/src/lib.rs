@@ -50,6 +50,7 @@ pub mod ldv_filter;
 pub mod ldv_meas;
 pub mod mech;
 pub mod navigator;
+pub mod preset;
 pub mod propagate;
 pub mod rotation;
 pub mod row_noise;

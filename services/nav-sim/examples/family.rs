@@ -1,6 +1,6 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED]`.
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier]`.
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -16,6 +16,10 @@ fn main() {
     let n_ideal: u64 = get("ideal", "10").parse().expect("ideal N");
     let first: u64 = get("first", "1000").parse().expect("first SEED");
     let model = get("model", "default");
+    let len = match get("length", "paper").as_str() {
+        "tier" => family::RunLength::TIER,
+        _ => family::RunLength::PAPER,
+    };
     let base = match model.as_str() {
         "paper" => LdvFilterConfig::paper(),
         _ => LdvFilterConfig::default(),
@@ -32,7 +36,7 @@ fn main() {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 let Some(&(seed, car)) = jobs.get(i) else { break };
-                let r = family::run(seed, car, base);
+                let r = family::run(seed, car, base, len);
                 let z: Vec<String> = (0..9).map(|k| format!("{:+.1}", r.err[k] / r.sigma[k])).collect();
                 println!(
                     "seed {seed} {car:?}: {:.1} km, {} upd {} gated {} zupt | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.1} mm dl_x {:+.1} mm | z {}",

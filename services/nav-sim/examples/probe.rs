@@ -13,6 +13,7 @@ fn main() {
             "noroll" => d.roll_rad_per_mps2 = 0.0,
             "noaxis" => d.roll_axis_below_m = 0.0,
             "nopitch" => d.pitch_rad_per_mps2 = 0.0,
+            "staticpitch" => d.pitch_freq_hz = 0.0,
             "nopc" => {
                 d.pitch_centre_fwd_m = 0.0;
                 d.pitch_centre_below_m = 0.0

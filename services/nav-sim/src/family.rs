@@ -127,20 +127,42 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
     base
 }
 
+/// Length of a run: static alignment and town driving, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunLength {
+    /// Static alignment, s.
+    pub static_s: f64,
+    /// Town driving, s (about).
+    pub moving_s: f64,
+}
+
+impl RunLength {
+    /// The paper's: 15 min static, 25 min of driving.
+    pub const PAPER: Self = Self {
+        static_s: 900.0,
+        moving_s: 1500.0,
+    };
+    /// The test tier's: 5 min static, 15 min of driving.
+    pub const TIER: Self = Self {
+        static_s: 300.0,
+        moving_s: 900.0,
+    };
+}
+
 /// Run seed `seed` of `car` through a navigator with `ldv` (its prior
-/// replaced by [`with_mc_prior`]): 15 min static, ~25 min of town driving.
-pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig) -> RunResult {
+/// replaced by [`with_mc_prior`]) on a town drive of `len`.
+pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig, len: RunLength) -> RunResult {
     let cfg = sim_config(seed, car);
     let roll = if car == Car::Ideal {
         0.4f64.to_radians()
     } else {
         0.0
     };
-    let prof = drives::town_drive(seed, 900.0, 1500.0, roll);
+    let prof = drives::town_drive(seed, len.static_s, len.moving_s, roll);
     let rec = simulate(&prof, &cfg);
     let mut ins = nav_core::InsConfig::new(rec.config.start);
-    ins.static_s = 900.0;
-    ins.coarse_s = 60.0;
+    ins.static_s = len.static_s;
+    ins.coarse_s = (len.static_s / 15.0).clamp(1.0, 60.0);
     let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
         ins,
         ldv: with_mc_prior(ldv),

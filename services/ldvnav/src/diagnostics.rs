@@ -1,0 +1,105 @@
+//! `calibrate`'s model-mismatch diagnostics and excitation report
+//! (docs/ldv-filter.md, "Diagnostics"): how the car's residuals compare with
+//! what the filter assumes, row by row, and which parameters this drive
+//! determined.
+use nav_core::navigator::NavigatorState;
+use serde_json::json;
+
+/// Names of the car states (`nav_core::idx::CAR` order) in files.
+pub const CAR_STATE_NAMES: [&str; nav_core::idx::N_CAR] = [
+    "slip_rad_per_mps2",
+    "pitch_compliance_rad_per_mps2",
+    "slip_mid_rad_per_mps2",
+    "roll_axis_below_m",
+    "pitch_centre_ahead_m",
+    "pitch_mid_rad_per_mps2",
+    "slip_slow_rad_per_mps2",
+    "pitch_slow_rad_per_mps2",
+    "roll_gain_rad_per_mps2",
+    "roll_axis_right_m",
+];
+
+/// Rows of the measurement in m axes.
+const ROWS: [&str; 3] = ["lateral NHC", "LDV (forward)", "vertical NHC"];
+
+/// A row's mean normalised residual above this: the car violates the
+/// model more than the filter assumes (MODEL_MISMATCH).
+pub const MISMATCH_NIS: f64 = 3.0;
+
+/// Whether the rows say the model is violated beyond what it assumes.
+pub fn model_mismatch(st: &NavigatorState) -> bool {
+    st.row_noise.mean_nis_row.iter().any(|&x| x > MISMATCH_NIS)
+}
+
+/// The `diagnostics` object of calibration.json.
+pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
+    let r = &st.row_noise;
+    let rows: Vec<serde_json::Value> = (0..3)
+        .map(|i| {
+            json!({
+                "row": ROWS[i],
+                "white_sigma_mps": r.white_sigma_mps[i],
+                "correlation_factor": r.factor[i],
+                "mean_nis": r.mean_nis_row[i],
+            })
+        })
+        .collect();
+    json!({
+        "rows": rows,
+        "model_mismatch": model_mismatch(st),
+        "gated_fraction": gated_fraction(st),
+        "unresolved": unresolved(st),
+    })
+}
+
+fn gated_fraction(st: &NavigatorState) -> f64 {
+    let c = &st.counters;
+    c.rejected as f64 / (c.updates + c.rejected).max(1) as f64
+}
+
+/// The calibration parameters this drive did not determine, each with what
+/// would resolve it.
+fn unresolved(st: &NavigatorState) -> Vec<serde_json::Value> {
+    let names = crate::plots::CAL_NAMES;
+    (0..8)
+        .filter(|&i| !st.converged[i])
+        .map(|i| json!({"parameter": names[i], "needs": needs(i)}))
+        .collect()
+}
+
+/// What excites parameter `i` (docs/ldv-filter.md, "Observability").
+fn needs(i: usize) -> &'static str {
+    match i {
+        0 => "speed (the vertical row), driving at several speeds",
+        1 => "speed and turns (the lateral row), with accelerations for the heading error",
+        2 => "speed (the LDV row)",
+        4 => "yaw rate at several speeds (turns, U-turns)",
+        3 | 6 => "roll rate (a slalom); bounded by the roll axis's sideways position",
+        _ => "roll rate (a slalom); bounded by the roll axis's depth, which no manoeuvre separates",
+    }
+}
+
+/// Print the diagnostics after the calibration table.
+pub fn print_diagnostics(st: &NavigatorState) {
+    let r = &st.row_noise;
+    println!("  row noise measured over the drive (L.10a)-(L.10d):");
+    for i in 0..3 {
+        println!(
+            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}",
+            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i]
+        );
+    }
+    println!(
+        "  gated {:.2} % of the moving readings{}",
+        100.0 * gated_fraction(st),
+        if model_mismatch(st) {
+            "; MODEL_MISMATCH: a row's residuals exceed what the filter assumes"
+        } else {
+            ""
+        }
+    );
+    let names = crate::plots::CAL_NAMES;
+    for i in (0..8).filter(|&i| !st.converged[i]) {
+        println!("  {} unresolved: needs {}", names[i], needs(i));
+    }
+}

@@ -1,0 +1,67 @@
+//! The Monte-Carlo tier over the family of cars (docs/ldv-filter.md,
+//! "Honesty by Monte-Carlo"): 30 realistic cars and 10 ideal ones, each with
+//! its own town drive, IMU biases and noise and a true calibration drawn
+//! from the filter's prior, seeds fixed. The default (realistic) model must
+//! keep dk, phi_x, phi_z, l_bg_y and l_mg_x - l_bg_x inside 2x the tight
+//! bounds on realistic cars and inside them on ideal ones, every quantity
+//! inside 4 sigma, at most 1 % of (quantity, run) pairs outside 3 sigma, no
+//! converged flag on an error beyond 4 sigma, and no dk bias (mean err/sigma
+//! under 0.3 in size). Drives: 5 min static + 15 min of driving (the 40-minute
+//! version is the `family` example, figures in the docs).
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_sim::family::{self, Car, RunLength, RunResult};
+
+fn runs(jobs: Vec<(u64, Car)>, cfg: LdvFilterConfig) -> Vec<RunResult> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let out = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&(seed, car)) = jobs.get(i) else { break };
+                let r = family::run(seed, car, cfg, RunLength::TIER);
+                out.lock().unwrap().push(r);
+            });
+        }
+    });
+    let mut v = out.into_inner().unwrap();
+    v.sort_by_key(|r| r.seed);
+    v
+}
+
+#[test]
+fn realistic_model_is_right_and_honest_across_the_family() {
+    let jobs: Vec<(u64, Car)> = (0..30)
+        .map(|i| (2000 + i, Car::Realistic))
+        .chain((0..10).map(|i| (2500 + i, Car::Ideal)))
+        .collect();
+    let all = runs(jobs, LdvFilterConfig::default());
+    for r in &all {
+        let z: Vec<String> = (0..9).map(|k| format!("{:+.1}", r.err[k] / r.sigma[k])).collect();
+        println!(
+            "seed {} {:?}: {:.1} km, {} updates, {} gated | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.2} mm dl_x {:+.2} mm | z {}",
+            r.seed, r.car, r.distance_m / 1e3, r.updates, r.gated, r.err[2],
+            r.err[0].to_degrees(), r.err[1].to_degrees(), r.err[4] * 1e3, r.err[8] * 1e3, z.join(" ")
+        );
+    }
+    println!("{}", family::table(&all));
+    let v = family::verdict(&all, false);
+    let mut bad = v.bad.clone();
+    // Never over-confident on average (the lower side, conservative, is
+    // reported: docs/ldv-filter.md).
+    for i in 0..9 {
+        if v.mean_z2[i] > 1.5 {
+            bad.push(format!("{}: mean (err/sigma)^2 {:.2} > 1.5", family::NAMES[i], v.mean_z2[i]));
+        }
+    }
+    if v.mean_z[2].abs() >= 0.3 {
+        bad.push(format!("dk mean err/sigma {:+.2} (bias)", v.mean_z[2]));
+    }
+    for r in &all {
+        let moving = r.updates + r.gated;
+        if r.gated as f64 > 0.02 * moving as f64 {
+            bad.push(format!("seed {}: {} of {moving} readings gated (> 2 %)", r.seed, r.gated));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
