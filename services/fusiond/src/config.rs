@@ -3,8 +3,8 @@
 use crate::FusionError;
 use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvFilterConfig;
-use nav_core::preset::FilterModel;
 use nav_core::navigator::NavigatorConfig;
+use nav_core::preset::FilterModel;
 use nav_core::{Geodetic, InsConfig};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -253,7 +253,8 @@ impl FusionConfig {
 
 /// The model named in the file (nav-core's one parser).
 pub fn filter_model(name: &str) -> Result<FilterModel, FusionError> {
-    name.parse::<FilterModel>().map_err(|e| bad("filter.model", e))
+    name.parse::<FilterModel>()
+        .map_err(|e| bad("filter.model", e))
 }
 
 /// The measurement model of the model named in the file.

@@ -119,7 +119,12 @@ pub fn calibration_json(
         let names = crate::diagnostics::CAR_STATE_NAMES;
         let vals = c.car_array();
         let car: serde_json::Map<String, serde_json::Value> = (0..names.len())
-            .map(|i| (names[i].to_string(), json!({"value": vals[i], "sigma": st.car_sigma[i]})))
+            .map(|i| {
+                (
+                    names[i].to_string(),
+                    json!({"value": vals[i], "sigma": st.car_sigma[i]}),
+                )
+            })
             .collect();
         v["car_states"] = serde_json::Value::Object(car);
         v["slip_total_deg_per_mps2"] = json!(deg(c.slip_total()));

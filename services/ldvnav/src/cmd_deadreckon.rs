@@ -81,8 +81,11 @@ pub fn read_calibration(path: &Path) -> Result<(LdvCalibration, LdvModelKind)> {
     let model: LdvModelKind = field(&v, path, "model")?
         .as_str()
         .with_context(|| format!("{}: field 'model' is not a string", path.display()))?
-        .parse()
-        .map_err(|e: String| anyhow::anyhow!("{}: field 'model': {e}", path.display()))?;
+        .parse::<nav_core::preset::FilterModel>()
+        .map_err(|e: String| anyhow::anyhow!("{}: field 'model': {e}", path.display()))?
+        .config()
+        .meas
+        .model;
     let l_bg = arr::<3>(&v, path, "l_bg_m")?;
     let l_mg = arr::<2>(&v, path, "l_mg_m")?;
     let cal = LdvCalibration {

@@ -7,11 +7,11 @@
 //! back and the published calibration (the paper's Table 1) and the
 //! dead-reckoning error are compared with the simulator's truth; the offline
 //! `calibrate` on the same files is shown beside it.
-use nav_core::preset::FilterModel;
 use crate::drive::{write_recording, DriveName};
 use anyhow::{ensure, Result};
 use ldvnav::pipeline::{Bins, System};
 use ldvnav::report;
+use nav_core::preset::FilterModel;
 use nav_sim::{simulate, SimConfig};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -171,29 +171,29 @@ pub fn run(a: &Args) -> Result<()> {
 
     if !a.no_offline {
         for model in [FilterModel::Realistic, FilterModel::Paper] {
-        println!(
-            "\n== offline `ldvnav calibrate --model {}` on the same files, for comparison",
-            model.name()
-        );
-        let off = crate::cmd_calibrate::Args {
-            imu: files.imu.clone(),
-            ldv: files.ldv.clone(),
-            site: crate::site::SiteArgs {
-                lat: cfg.start.lat_rad.to_degrees(),
-                lon: cfg.start.lon_rad.to_degrees(),
-                h: cfg.start.h_m,
-                static_s,
-            },
-            model,
-            imu_format: nav_io::ImuFormat::Csv,
-            slip_state: false,
-            pitch_state: false,
-            small_angle: false,
-            nhc_sigma_lat: None,
-            nhc_sigma_up: None,
-            out: a.out.join(format!("offline-{}", model.name())),
-        };
-        crate::cmd_calibrate::run(&off)?;
+            println!(
+                "\n== offline `ldvnav calibrate --model {}` on the same files, for comparison",
+                model.name()
+            );
+            let off = crate::cmd_calibrate::Args {
+                imu: files.imu.clone(),
+                ldv: files.ldv.clone(),
+                site: crate::site::SiteArgs {
+                    lat: cfg.start.lat_rad.to_degrees(),
+                    lon: cfg.start.lon_rad.to_degrees(),
+                    h: cfg.start.h_m,
+                    static_s,
+                },
+                model,
+                imu_format: nav_io::ImuFormat::Csv,
+                slip_state: false,
+                pitch_state: false,
+                small_angle: false,
+                nhc_sigma_lat: None,
+                nhc_sigma_up: None,
+                out: a.out.join(format!("offline-{}", model.name())),
+            };
+            crate::cmd_calibrate::run(&off)?;
         }
     }
     println!(

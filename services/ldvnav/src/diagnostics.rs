@@ -80,6 +80,7 @@ fn needs(i: usize) -> &'static str {
 }
 
 /// Print the diagnostics after the calibration table.
+#[allow(clippy::needless_range_loop)] // i indexes the report's parallel arrays
 pub fn print_diagnostics(st: &NavigatorState) {
     let r = &st.row_noise;
     println!("  row noise measured over the drive (L.10a)-(L.10d):");

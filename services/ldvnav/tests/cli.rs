@@ -49,6 +49,8 @@ fn simulate_calibrate_deadreckon_on_gzip_files() {
         "50",
         "--static-s",
         "60",
+        "--model",
+        "paper",
         "--slip-state",
         "--out",
         cal.to_str().unwrap(),

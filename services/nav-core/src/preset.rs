@@ -75,12 +75,22 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_aliases_parse() {
-        for m in [FilterModel::Realistic, FilterModel::Paper, FilterModel::Traditional] {
+        for m in [
+            FilterModel::Realistic,
+            FilterModel::Paper,
+            FilterModel::Traditional,
+        ] {
             assert_eq!(m.name().parse::<FilterModel>(), Ok(m));
             assert_eq!(FilterModel::of(&m.config()), m);
         }
-        assert_eq!("carrier-centre".parse::<FilterModel>(), Ok(FilterModel::Paper));
-        assert!("ideal".parse::<FilterModel>().unwrap_err().contains("realistic"));
+        assert_eq!(
+            "carrier-centre".parse::<FilterModel>(),
+            Ok(FilterModel::Paper)
+        );
+        assert!("ideal"
+            .parse::<FilterModel>()
+            .unwrap_err()
+            .contains("realistic"));
         assert!(FilterModel::Realistic.config().any_car_state());
         assert!(!FilterModel::Paper.config().any_car_state());
     }

@@ -90,7 +90,9 @@ impl Blocks {
     }
 
     fn push(&mut self, t_s: f64, gap: bool, r: &[f64; 3], hph: &[f64; 3]) {
-        if gap || !(t_s - self.acc_t0 < self.len_s) {
+        // A NaN start (no block yet) also opens a block.
+        let inside = (t_s - self.acc_t0) < self.len_s;
+        if gap || !inside {
             self.close();
             self.acc_t0 = t_s;
         }
@@ -209,7 +211,8 @@ impl RowNoise {
             self.white[i] += w * ((rc[i] * rc[i] - hph[i]) - self.white[i]);
             self.nis[i] += w * (rc[i] * rc[i] / s[i] - self.nis[i]);
         }
-        let gap = !(t_s - self.last_t <= 0.2);
+        // More than 0.2 s since the last reading, or the first one (NaN).
+        let gap = (t_s - self.last_t).is_nan() || t_s - self.last_t > 0.2;
         for b in &mut self.scales {
             b.push(t_s, gap, &rc, hph);
         }

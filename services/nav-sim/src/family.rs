@@ -227,6 +227,7 @@ pub struct Verdict {
 /// (`scale` 2 for realistic cars, 1 for ideal), every quantity inside 4
 /// sigma, at most 1 % of pairs outside 3 sigma, no converged flag on an error
 /// over 4 sigma, mean (err/sigma)^2 in [0.5, 1.5] where `z2_rule`.
+#[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
 pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
     let mut v = Verdict::default();
     let n = runs.len() as f64;
@@ -287,6 +288,7 @@ pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
 }
 
 /// A table of a run set: per quantity mean z^2, mean z, max |z|.
+#[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
 pub fn table(runs: &[RunResult]) -> String {
     let v = verdict(runs, false);
     let mut s = format!(
