@@ -414,9 +414,9 @@ mod tests {
         // At a node the interpolant takes the node's value.
         let k = 3100;
         let at = r.eval(k as f64 * 0.005);
-        for ch in 0..N_CH {
-            assert!((at[ch].0 - r.nodes[k][ch][0]).abs() < 1e-15);
-            assert!((at[ch].1 - r.nodes[k][ch][1]).abs() < 1e-12);
+        for (got, node) in at.iter().zip(&r.nodes[k]) {
+            assert!((got.0 - node[0]).abs() < 1e-15);
+            assert!((got.1 - node[1]).abs() < 1e-12);
         }
     }
 
