@@ -196,6 +196,11 @@ pub mod alarms {
     pub const CLOCK_MISMATCH: u32 = 1 << 4;
     /// Samples were dropped in the last second (late, duplicate, invalid or overflow).
     pub const INPUT_DROPPED: u32 = 1 << 5;
+    /// The car violates the filter's model more than it assumes: a
+    /// measurement row's mean normalised residual is above 3
+    /// (docs/ldv-filter.md, "Diagnostics"); the calibration's sigmas are
+    /// then not to be trusted.
+    pub const MODEL_MISMATCH: u32 = 1 << 6;
 }
 
 /// Health of fusiond (`ldvnav/status`), at 1 Hz. Counters are totals since start.

@@ -22,13 +22,9 @@ pub const CAR_STATE_NAMES: [&str; nav_core::idx::N_CAR] = [
 /// Rows of the measurement in m axes.
 const ROWS: [&str; 3] = ["lateral NHC", "LDV (forward)", "vertical NHC"];
 
-/// A row's mean normalised residual above this: the car violates the
-/// model more than the filter assumes (MODEL_MISMATCH).
-pub const MISMATCH_NIS: f64 = 3.0;
-
 /// Whether the rows say the model is violated beyond what it assumes.
 pub fn model_mismatch(st: &NavigatorState) -> bool {
-    st.row_noise.mean_nis_row.iter().any(|&x| x > MISMATCH_NIS)
+    st.row_noise.model_mismatch()
 }
 
 /// The `diagnostics` object of calibration.json.
@@ -41,6 +37,7 @@ pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
                 "white_sigma_mps": r.white_sigma_mps[i],
                 "correlation_factor": r.factor[i],
                 "mean_nis": r.mean_nis_row[i],
+                "power_ratio": r.power_ratio[i],
             })
         })
         .collect();
@@ -86,8 +83,8 @@ pub fn print_diagnostics(st: &NavigatorState) {
     println!("  row noise measured over the drive (L.10a)-(L.10d):");
     for i in 0..3 {
         println!(
-            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}",
-            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i]
+            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}  power / assumed {:>6.2}",
+            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i], r.power_ratio[i]
         );
     }
     println!(

@@ -8,6 +8,11 @@
 //! factor (L.10c), so the information per second is what the data carry.
 //! Pure, fixed-size, no allocation.
 
+/// A row's mean normalised residual, or its measured noise power over the
+/// variance the filter gives it, above this says the car violates the
+/// model more than the filter assumes (MODEL_MISMATCH).
+pub const MISMATCH_NIS: f64 = 3.0;
+
 /// Settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RowNoiseConfig {
@@ -46,8 +51,13 @@ impl Default for RowNoiseConfig {
 pub struct RowNoiseReport {
     /// White (sample) sigma of each row, m/s (L.10a).
     pub white_sigma_mps: [f64; 3],
-    /// Integrated correlation factor of each row (1 = white) (L.10b).
+    /// Integrated correlation factor of each row (1 = white) (L.10b), as
+    /// measured (also when it is not applied).
     pub factor: [f64; 3],
+    /// Each row's measured noise power `W F` over the variance the filter
+    /// gave it (L.10c): above 1 the filter counts the row's information
+    /// more often than the data carry it.
+    pub power_ratio: [f64; 3],
     /// Mean normalised residual `r^2 / S` of each row over the window (about
     /// 1 when the row's total noise model is right; well above 1 = the car
     /// violates the model more than the filter assumes).
@@ -130,7 +140,18 @@ impl Blocks {
     }
 }
 
-/// Running statistics of the row residuals.
+impl RowNoiseReport {
+    /// Whether some row's residuals exceed what the filter assumes
+    /// (mean `r^2/S` above [`MISMATCH_NIS`]), once a minute of blocks is in.
+    pub fn model_mismatch(&self) -> bool {
+        self.blocks >= 60
+            && (0..3)
+                .any(|i| self.mean_nis_row[i] > MISMATCH_NIS || self.power_ratio[i] > MISMATCH_NIS)
+    }
+}
+
+/// Running statistics of the row residuals (measured with the option off
+/// too, for the diagnostics; only applied when on).
 #[derive(Debug, Clone)]
 pub struct RowNoise {
     cfg: RowNoiseConfig,
@@ -140,6 +161,8 @@ pub struct RowNoise {
     white: [f64; 3],
     /// EWMA of `r^2 / S` per row.
     nis: [f64; 3],
+    /// EWMA of the variance the filter used, `S - hph`, per row.
+    r_used: [f64; 3],
     scales: [Blocks; 2],
     last_t: f64,
     seen: u64,
@@ -153,6 +176,7 @@ impl RowNoise {
             floor: sigma.map(|s| s * s),
             white: [0.0; 3],
             nis: [1.0; 3],
+            r_used: [0.0; 3],
             scales: [
                 Blocks::new(cfg.block_s, cfg.window_s),
                 Blocks::new(cfg.long_block_s, cfg.long_window_s),
@@ -173,12 +197,18 @@ impl RowNoise {
         floor_i.max(self.white[i].max(0.0) * self.factor(i))
     }
 
+    /// Integrated correlation factor of row `i` as applied (1 when off).
+    pub fn factor(&self, i: usize) -> f64 {
+        if self.cfg.enabled {
+            self.measured_factor(i)
+        } else {
+            1.0
+        }
+    }
+
     /// Integrated correlation factor of row `i`, eq. (L.10b): the larger of
     /// the short and the long blocks' batch-mean ratios.
-    pub fn factor(&self, i: usize) -> f64 {
-        if !self.cfg.enabled {
-            return 1.0;
-        }
+    pub fn measured_factor(&self, i: usize) -> f64 {
         let mut f: f64 = 1.0;
         for b in &self.scales {
             if b.blocks >= u64::from(self.cfg.min_blocks) {
@@ -194,7 +224,7 @@ impl RowNoise {
     /// reading: its residual is clipped at 3 sigma so an outlier weighs
     /// little, but a car the model underrates is seen), at time `t_s`.
     pub fn push(&mut self, t_s: f64, r: &[f64; 3], hph: &[f64; 3], s: &[f64; 3]) {
-        if !self.cfg.enabled || !t_s.is_finite() {
+        if !t_s.is_finite() {
             return;
         }
         let ok = (0..3).all(|i| r[i].is_finite() && hph[i].is_finite() && s[i] > 0.0);
@@ -210,6 +240,7 @@ impl RowNoise {
         for i in 0..3 {
             self.white[i] += w * ((rc[i] * rc[i] - hph[i]) - self.white[i]);
             self.nis[i] += w * (rc[i] * rc[i] / s[i] - self.nis[i]);
+            self.r_used[i] += w * ((s[i] - hph[i]) - self.r_used[i]);
         }
         // More than 0.2 s since the last reading, or the first one (NaN).
         let gap = (t_s - self.last_t).is_nan() || t_s - self.last_t > 0.2;
@@ -224,7 +255,10 @@ impl RowNoise {
     pub fn report(&self) -> RowNoiseReport {
         RowNoiseReport {
             white_sigma_mps: std::array::from_fn(|i| self.white[i].max(0.0).sqrt()),
-            factor: std::array::from_fn(|i| self.factor(i)),
+            factor: std::array::from_fn(|i| self.measured_factor(i)),
+            power_ratio: std::array::from_fn(|i| {
+                self.white[i].max(0.0) * self.measured_factor(i) / self.r_used[i].max(1e-12)
+            }),
             mean_nis_row: self.nis,
             blocks: self.scales[0].blocks,
         }

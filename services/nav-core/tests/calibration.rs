@@ -219,3 +219,58 @@ fn covariance_stays_symmetric_positive_semidefinite() {
     });
     assert!(checked > 150, "only {checked} checks");
 }
+
+/// The model-mismatch diagnostic (docs/ldv-filter.md, "Diagnostics"): the
+/// paper's model on a realistic car sees residuals far beyond what it
+/// assumes; the realistic model on the same drive, and either model on the
+/// ideal car, do not.
+#[test]
+fn model_mismatch_flags_the_paper_model_on_a_realistic_car_only() {
+    let prof = drives::town_drive(7, 120.0, 420.0, 0.0);
+    let ideal_prof = drives::town_drive(7, 120.0, 420.0, 0.4f64.to_radians());
+    let mut real = SimConfig::paper(7);
+    real.dynamics = VehicleDynamics::realistic(7);
+    let ideal = SimConfig::paper(7);
+    let (rec_r, rec_i) = (simulate(&prof, &real), simulate(&ideal_prof, &ideal));
+    let cases = [
+        (
+            "paper, realistic car",
+            &rec_r,
+            LdvFilterConfig::paper(),
+            true,
+        ),
+        (
+            "realistic, realistic car",
+            &rec_r,
+            LdvFilterConfig::default(),
+            false,
+        ),
+        ("paper, ideal car", &rec_i, LdvFilterConfig::paper(), false),
+        (
+            "realistic, ideal car",
+            &rec_i,
+            LdvFilterConfig::default(),
+            false,
+        ),
+    ];
+    let got: Vec<(bool, [f64; 3], [f64; 3])> = std::thread::scope(|s| {
+        let h: Vec<_> = cases
+            .iter()
+            .map(|(_, rec, cfg, _)| {
+                s.spawn(move || {
+                    let st = run(rec, 120.0, *cfg);
+                    let r = st.row_noise;
+                    (r.model_mismatch(), r.mean_nis_row, r.power_ratio)
+                })
+            })
+            .collect();
+        h.into_iter().map(|j| j.join().unwrap()).collect()
+    });
+    for ((label, _, _, want), (flag, nis, pr)) in cases.iter().zip(&got) {
+        println!("{label}: mismatch {flag}, mean NIS per row {nis:.2?}, power ratio {pr:.2?}");
+        assert_eq!(
+            flag, want,
+            "{label}: mean NIS per row {nis:?}, power ratio {pr:?}"
+        );
+    }
+}

@@ -63,6 +63,13 @@ impl Fusion {
         if self.save_failed {
             a |= alarms::CALIBRATION_SAVE_FAILED;
         }
+        if self
+            .nav
+            .as_ref()
+            .is_some_and(|n| n.state().row_noise.model_mismatch())
+        {
+            a |= alarms::MODEL_MISMATCH;
+        }
         a
     }
 
