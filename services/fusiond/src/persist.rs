@@ -95,7 +95,9 @@ pub fn apply_prior(cfg: &mut LdvFilterConfig, c: &StoredCalibration) {
         l_mg_z: v[7],
         ..cfg.prior
     };
-    cfg.prior_cov = Some(cov8(c));
+    // A new drive: the saved covariance gains the between-drives process
+    // noise (docs/ldv-filter.md, (L.16)).
+    cfg.prior_cov = Some(nav_core::ldv_filter::between_drives(&cov8(c)));
 }
 
 /// What to save from a navigating filter.

@@ -36,7 +36,9 @@ fn good_file_is_the_prior() {
     assert_eq!(cfg.prior.l_bg_m[1], -0.7);
     let cov = cfg.prior_cov.unwrap();
     assert_eq!(cov[(3, 4)], 2e-7);
-    assert_eq!(cov[(7, 7)], 8e-6);
+    // The diagonal gains the between-drives process noise (L.16).
+    let q = nav_core::ldv_filter::BETWEEN_DRIVES_SIGMA[7];
+    assert_eq!(cov[(7, 7)], 8e-6 + q * q);
 }
 
 /// (case, how to write the file, what the refusal must say).

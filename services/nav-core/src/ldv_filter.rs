@@ -112,6 +112,33 @@ impl Default for LdvFilterConfig {
     }
 }
 
+/// Process noise between drives, 1 sigma per drive of the 8 calibration
+/// states ([`idx::CAL`] order), eq. (L.16): what a saved calibration's
+/// covariance gains before it becomes the next drive's prior, so that sigma
+/// cannot shrink forever over many drives and a sensor that moved (a
+/// remount, a knock, temperature) is found again. Mounting repeatability of
+/// a bolted bracket: 0.002 deg, LDV scale 1e-5 (temperature), 2 mm.
+pub const BETWEEN_DRIVES_SIGMA: [f64; 8] = [
+    0.002 * std::f64::consts::PI / 180.0,
+    0.002 * std::f64::consts::PI / 180.0,
+    1e-5,
+    0.002,
+    0.002,
+    0.002,
+    0.002,
+    0.002,
+];
+
+/// A saved calibration's covariance as the next drive's prior, eq. (L.16):
+/// `P_prior = P_saved + diag(BETWEEN_DRIVES_SIGMA^2)`.
+pub fn between_drives(saved: &Cov8) -> Cov8 {
+    let mut p = *saved;
+    for (i, s) in BETWEEN_DRIVES_SIGMA.iter().enumerate() {
+        p[(i, i)] += s * s;
+    }
+    p
+}
+
 /// What happened to one LDV sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LdvOutcome {

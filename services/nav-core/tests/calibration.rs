@@ -274,3 +274,60 @@ fn model_mismatch_flags_the_paper_model_on_a_realistic_car_only() {
         );
     }
 }
+
+/// Across drives (L.16): the LDV was remounted between two drives, its
+/// lever arm moved 10 mm. With the saved covariance as the prior as it is,
+/// the old value holds the new drive back; with the between-drives process
+/// noise added, the new drive finds the new value.
+#[test]
+fn a_wrong_saved_value_is_corrected_on_a_new_drive() {
+    use nav_core::ldv_filter::between_drives;
+    let cfg_a = SimConfig::paper(31);
+    let rec_a = simulate(
+        &drives::town_drive(31, 300.0, 600.0, 0.4f64.to_radians()),
+        &cfg_a,
+    );
+    let a = run(&rec_a, 300.0, LdvFilterConfig::default());
+    let mut cfg_b = SimConfig::paper(32);
+    cfg_b.l_bg_m[1] += 0.010;
+    let rec_b = simulate(
+        &drives::town_drive(32, 300.0, 600.0, 0.4f64.to_radians()),
+        &cfg_b,
+    );
+    let prior = |inflate: bool| {
+        let mut c = LdvFilterConfig::default();
+        c.prior = nav_core::calib::LdvCalibration {
+            roll_axis: c.prior.roll_axis,
+            ..a.cal
+        };
+        c.prior_cov = Some(if inflate {
+            between_drives(&a.cal_cov)
+        } else {
+            a.cal_cov
+        });
+        c
+    };
+    let (kept, found) = std::thread::scope(|s| {
+        let h1 = s.spawn(|| run(&rec_b, 300.0, prior(false)));
+        let h2 = s.spawn(|| run(&rec_b, 300.0, prior(true)));
+        (h1.join().unwrap(), h2.join().unwrap())
+    });
+    let truth = cfg_b.l_bg_m[1];
+    let (ek, ef) = (kept.cal.l_bg_m[1] - truth, found.cal.l_bg_m[1] - truth);
+    println!(
+        "drive A l_bg_y sigma {:.2} mm; drive B l_bg_y error: saved prior as is {:+.2} mm ({:+.1} sigma), with (L.16) {:+.2} mm ({:+.1} sigma)",
+        a.cal_sigma[4] * 1e3,
+        ek * 1e3,
+        ek / kept.cal_sigma[4],
+        ef * 1e3,
+        ef / found.cal_sigma[4]
+    );
+    assert!(
+        ef.abs() < 3.0 * found.cal_sigma[4] && ef.abs() < 0.002,
+        "not found: {ef}"
+    );
+    assert!(
+        ek.abs() > 2.0 * ef.abs(),
+        "the uninflated prior should hold it back: {ek} vs {ef}"
+    );
+}
