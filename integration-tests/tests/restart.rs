@@ -83,15 +83,19 @@ fn fusiond_restart_resumes_from_the_saved_calibration() {
     assert!(c.saved_generation >= saved.generation);
     for i in 0..8 {
         let s_file = saved.covariance[i][i].sqrt();
-        // It started from the file's estimate and covariance, not the 1 m / 1 deg defaults.
+        // It started from the file's estimate and covariance plus the
+        // between-drives process noise (docs/ldv-filter.md, (L.16)), not
+        // the 1 m / 1 deg defaults.
+        let q = nav_core::ldv_filter::BETWEEN_DRIVES_SIGMA[i];
+        let s_prior = (s_file * s_file + q * q).sqrt();
         assert!(
-            c.sigma[i] <= s_file * 1.0001,
-            "param {i}: sigma {} > file {s_file}",
+            c.sigma[i] <= s_prior * 1.0001,
+            "param {i}: sigma {} > prior {s_prior} (file {s_file} with (L.16))",
             c.sigma[i]
         );
         assert!(
-            (c.values[i] - saved.values[i]).abs() <= 3.0 * s_file,
-            "param {i}: {} vs file {} (sigma {s_file})",
+            (c.values[i] - saved.values[i]).abs() <= 3.0 * s_prior,
+            "param {i}: {} vs file {} (prior sigma {s_prior})",
             c.values[i],
             saved.values[i]
         );

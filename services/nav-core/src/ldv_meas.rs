@@ -37,8 +37,9 @@ pub struct MeasOptions {
     pub slip_state: bool,
     /// Estimate the suspension pitch compliance (state [`idx::PITCH_C`]).
     pub pitch_state: bool,
-    /// Estimate the car states of eq. (L.3a): slip and pitch lags, roll axis,
-    /// pitch centre ([`idx::SLIP_MID`]..=[`idx::PITCH_SLOW`]).
+    /// Estimate the car states of eq. (L.3a) beyond slip and pitch
+    /// compliance: lagged slip and pitch gains, roll axis (depth and side),
+    /// pitch centre, roll gain ([`idx::CAR`] after [`idx::PITCH_C`]).
     pub car_states: bool,
 }
 

@@ -8,10 +8,7 @@
 mod common;
 use common::*;
 use nalgebra::SVector;
-use nav_core::calib::{CalibrationSigma, LdvCalibration};
-use nav_sim::{drives, simulate, ImuErrors, SimConfig};
-use rand::SeedableRng;
-use rand_distr::{Distribution, StandardNormal};
+use nav_sim::{drives, family, simulate};
 
 /// Wilson-Hilferty quantile of chi-square with k dof at standard-normal z.
 fn chi2_quantile(k: f64, z: f64) -> f64 {
@@ -33,39 +30,10 @@ fn mean_nees_of_calibration_states_is_consistent() {
                     chunk
                         .into_iter()
                         .map(|seed| {
-                            let mut cfg = SimConfig::paper(seed);
-                            cfg.imu = ImuErrors::navigation_grade_random(seed);
-                            let nominal = cfg;
-                            let sig = CalibrationSigma {
-                                phi: 0.5f64.to_radians(),
-                                dk: 1e-3,
-                                lever: 0.1,
-                                ..Default::default()
-                            };
-                            let mut rng =
-                                rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5452_5554);
-                            let mut g = || -> f64 { StandardNormal.sample(&mut rng) };
-                            cfg.ldv.phi_x += sig.phi * g();
-                            cfg.ldv.phi_z += sig.phi * g();
-                            cfg.ldv.dk += sig.dk * g();
-                            for i in 0..3 {
-                                cfg.l_bg_m[i] += sig.lever * g();
-                            }
-                            cfg.l_mg_m[0] += sig.lever * g();
-                            cfg.l_mg_m[2] += sig.lever * g();
+                            // The truth drawn from the prior (nav_sim::family).
+                            let cfg = family::sim_config(seed, family::Car::Ideal);
                             let rec = simulate(prof, &cfg);
-                            let mut lc = cc(false, false);
-                            lc.prior_sigma = sig;
-                            let n = truth8(&nominal);
-                            lc.prior = LdvCalibration {
-                                phi_x: n[0],
-                                phi_z: n[1],
-                                dk: n[2],
-                                l_bg_m: nominal.l_bg_m,
-                                l_mg_x: n[6],
-                                l_mg_z: n[7],
-                                ..Default::default()
-                            };
+                            let mut lc = family::with_mc_prior(cc(false, false));
                             // The simulated car obeys the NHC exactly; the NHC rows'
                             // noise is matched to that (0.5 mm/s). With the deployed
                             // default (20 mm/s, robust to real cars) the filter is

@@ -14,6 +14,7 @@ fn main() {
             "noaxis" => d.roll_axis_below_m = 0.0,
             "nopitch" => d.pitch_rad_per_mps2 = 0.0,
             "staticpitch" => d.pitch_freq_hz = 0.0,
+            "ideal" => *d = Default::default(),
             "nopc" => {
                 d.pitch_centre_fwd_m = 0.0;
                 d.pitch_centre_below_m = 0.0
@@ -29,15 +30,45 @@ fn main() {
             _ => {}
         }
     }
+    if what.contains("cleanimu") {
+        cfg.imu = nav_sim::ImuErrors::none();
+    }
+    if what.contains("noldvnoise") {
+        cfg.ldv.noise_frac = 0.0;
+    }
+    if what.contains("ldvoffset") {
+        cfg.ldv.t_offset_s = 0.0023;
+    }
+    if what.contains("nomis") {
+        cfg.ldv.phi_x = 0.0;
+        cfg.ldv.phi_z = 0.0;
+    }
+    if what.contains("nolever") {
+        cfg.l_bg_m = nav_core::Vec3::zeros();
+        cfg.l_mg_m = nav_core::Vec3::zeros();
+    }
+    if what.contains("nobias") {
+        cfg.imu.gyro_bias_b = Default::default();
+        cfg.imu.accel_bias_b = Default::default();
+    }
     println!("{:?}", cfg.dynamics.describe());
-    let prof = drives::town_drive(seed, 900.0, 1500.0, 0.0);
+    let roll = if what.contains("ideal") {
+        0.4f64.to_radians()
+    } else {
+        0.0
+    };
+    let prof = drives::town_drive(seed, 900.0, 1500.0, roll);
     let rec = simulate(&prof, &cfg);
     let mut ins = nav_core::InsConfig::new(rec.config.start);
     ins.static_s = 900.0;
     ins.coarse_s = 60.0;
     let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
         ins,
-        ldv: family::with_mc_prior(LdvFilterConfig::default()),
+        ldv: family::with_mc_prior(if what.contains("paper") {
+            LdvFilterConfig::paper()
+        } else {
+            LdvFilterConfig::default()
+        }),
     })
     .unwrap();
     nav_sim::replay::replay(&rec, &mut nav, |_, _| {});
@@ -51,6 +82,7 @@ fn main() {
         r.sigma[4] * 1e3,
         z.join(" ")
     );
+    println!("dk err {:+.3e} sigma {:.3e}", r.err[2], r.sigma[2]);
     println!(
         "l_bg_x err {:+.1} mm sigma {:.1} mm; l_bg_z err {:+.1} sigma {:.1} mm",
         r.err[3] * 1e3,
