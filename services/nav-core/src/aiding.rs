@@ -139,10 +139,16 @@ impl Aided {
         };
         let (dx, outcome) = if l.speed_mps.abs() < min_speed {
             if a.det.is_stationary() {
-                // The residual motion a stationary verdict allows (|reading|
-                // up to the speed gate) is part of the ZUPT noise.
+                // (L.15a) zero-velocity update against the reading, not
+                // against zero: a car that the detector calls stationary
+                // still creeps at up to the speed gate as it stops and
+                // starts, and asserting zero there biased dk by +0.2-0.5
+                // sigma at every stop (docs/ldv-filter.md). At rest the
+                // rates vanish, so the reading is the forward velocity.
+                let v_ldv_n = m.c_nm * Vec3::new(0.0, l.speed_mps / (1.0 + a.filt.cal.dk), 0.0);
                 (
-                    a.filt.zupt(&v_n, zupt_sigma + l.speed_mps.abs()),
+                    a.filt
+                        .zupt(&(v_n - v_ldv_n), zupt_sigma + frac * l.speed_mps.abs()),
                     LdvOutcome::Zupt,
                 )
             } else {

@@ -333,7 +333,8 @@ impl LdvFilter {
         }
     }
 
-    /// Zero-velocity update: `z = v_n`, `H = [0 I 0 ...]`, noise `sigma_mps`.
+    /// Zero-velocity update: `z = v_n` (the velocity error, less the LDV's
+    /// reading at rest, (L.15a)), `H = [0 I 0 ...]`, noise `sigma_mps`.
     pub fn zupt(&mut self, v_n: &Vec3, sigma_mps: f64) -> Option<XVec> {
         self.complete_propagation();
         let mut h = HMat::zeros();

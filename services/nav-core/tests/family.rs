@@ -6,9 +6,9 @@
 //! bounds on realistic cars and inside them on ideal ones, every quantity
 //! inside 4 sigma, at most 1 % of (quantity, run) pairs outside 3 sigma, no
 //! converged flag on an error beyond 4 sigma, no quantity over-confident on
-//! average (mean (err/sigma)^2 at most 1.5), at most 2 % of readings gated;
-//! phi_x's sigma and dk's bias are the open gaps, guarded at their measured
-//! level. Drives: 5 min static + 15 min of driving (the 40-minute
+//! average (mean (err/sigma)^2 at most 1.5), no dk bias (mean err/sigma under
+//! 0.3), at most 2 % of readings gated; phi_x's sigma is the open gap, guarded
+//! at its measured level. Drives: 5 min static + 15 min of driving (the 40-minute
 //! version is the `family` example, figures in the docs).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength, RunResult};
@@ -91,11 +91,10 @@ fn realistic_model_is_right_and_honest_across_the_family() {
             v.max_z[PHI_X], v.mean_z2[PHI_X]
         ));
     }
-    // dk's bias toward zero (issue #14 item 5, open): guarded at the
-    // measured level (mean err/sigma +0.4 to +0.6 over 40 runs).
-    if v.mean_z[2].abs() >= 0.8 {
+    // No dk bias (issue #14 item 5): the mean error under 0.3 sigma.
+    if v.mean_z[2].abs() >= 0.3 {
         bad.push(format!(
-            "KNOWN GAP got worse: dk mean err/sigma {:+.2} (guard 0.8)",
+            "dk mean err/sigma {:+.2} (bias; the rule is under 0.3)",
             v.mean_z[2]
         ));
     }

@@ -57,18 +57,31 @@ fn main() {
     } else {
         0.0
     };
-    let prof = drives::town_drive(seed, 900.0, 1500.0, roll);
+    let prof = if what.contains("straight") {
+        drives::straight_drive(900.0, 600.0, 30.0)
+    } else if what.contains("paperdrive") {
+        drives::paper_drive(30.0)
+    } else {
+        drives::town_drive(seed, 900.0, 1500.0, roll)
+    };
     let rec = simulate(&prof, &cfg);
     let mut ins = nav_core::InsConfig::new(rec.config.start);
     ins.static_s = 900.0;
     ins.coarse_s = 60.0;
     let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
         ins,
-        ldv: family::with_mc_prior(if what.contains("paper") {
-            LdvFilterConfig::paper()
-        } else {
-            LdvFilterConfig::default()
-        }),
+        ldv: {
+            let mut c =
+                family::with_mc_prior(if what.contains("paper,") || what.ends_with("paper") {
+                    LdvFilterConfig::paper()
+                } else {
+                    LdvFilterConfig::default()
+                });
+            if what.contains("nozupt") {
+                c.min_speed_mps = 0.0;
+            }
+            c
+        },
     })
     .unwrap();
     nav_sim::replay::replay(&rec, &mut nav, |_, _| {});
