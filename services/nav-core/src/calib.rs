@@ -12,19 +12,6 @@ pub enum LdvModelKind {
     Traditional,
 }
 
-impl std::str::FromStr for LdvModelKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "carrier-centre" | "carrier-center" => Ok(Self::CarrierCentre),
-            "traditional" => Ok(Self::Traditional),
-            o => Err(format!(
-                "unknown model '{o}' (expected carrier-centre or traditional)"
-            )),
-        }
-    }
-}
-
 impl LdvModelKind {
     /// Name used in files.
     pub fn name(self) -> &'static str {
