@@ -107,11 +107,12 @@ impl Aided {
         // (Taking the lever arm's rotational part `w' x l + w x (w x l)` out
         // of the forward one, with w' from gyro differences, made the tier
         // worse: its noise is what the pitch gains then fit.)
-        let w_m = mis[3] * w_eb_b;
+        let w_em_m = mis[3] * w_eb_b;
         let cal = &a.filt.cal;
         let accel_fwd_raw = (c_nm.transpose() * acc_n)[1];
-        let v_g = l.speed_mps / (1.0 + cal.dk) - (w_m[2] * cal.l_mg_x - w_m[0] * cal.l_mg_z);
-        let accel_lat_lp_mps2 = a.lat_lp.push(l.t_s, v_g * w_m[2], &SLIP_BASIS_S);
+        let v_g_fwd =
+            l.speed_mps / (1.0 + cal.dk) - (w_em_m[2] * cal.l_mg_x - w_em_m[0] * cal.l_mg_z);
+        let accel_lat_lp_mps2 = a.lat_lp.push(l.t_s, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
         let [f0, f1, f2] = a.fwd_lp.push(l.t_s, accel_fwd_raw, &PITCH_BASIS_S);
         let (accel_fwd_mps2, accel_fwd_lp_mps2) = (f0, [f1, f2]);
         let m = measure_with(

@@ -5,7 +5,7 @@ use crate::types::Vec3;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LdvModelKind {
     /// The paper's carrier-centre model: NHC at O_g, lever arms O_g->O_b (3-D)
-    /// and O_g->O_m (right, up), eq. (L.1)-(L.4).
+    /// and O_g->O_m (right, up), eq. (L.1)-(L.3a).
     CarrierCentre,
     /// The traditional model (paper ref. [13]): the 1-D reading taken as the
     /// full velocity of O_m, one 3-D lever arm O_b->O_m, eq. (L.9).
