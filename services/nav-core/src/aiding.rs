@@ -1,18 +1,21 @@
 //! LDV/NHC aiding of the navigating SINS (one file per aid source, as PX4
-//! keeps them): interpolation to the reading's time (L.15), the smoothed
+//! keeps them): the INS at the reading's time and over its window
+//! (L.15), (L.17)-(L.19), the smoothed
 //! acceleration rates of the car states (L.3b), the measurement (L.1)-(L.9),
 //! the colour-aware row noise (L.10)-(L.10d), the gated update or a ZUPT,
 //! and the closed-loop feedback (L.14).
 use crate::align::feedback;
 use crate::earth;
+use crate::history::History;
 use crate::idx;
 use crate::ldv_filter::{LdvFilter, LdvOutcome, XVec};
-use crate::ldv_meas::{measure_with, misalignment, MeasInput, PITCH_BASIS_S, SLIP_BASIS_S};
+use crate::ldv_meas::{
+    measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S, SLIP_BASIS_S,
+};
 use crate::mech::Strapdown;
 use crate::navigator::{CompensatedVelocity, LdvSample};
-use crate::small_rotation::slerp;
 use crate::stationary::StationaryDetector;
-use crate::types::{Mat3, NavState, Vec3};
+use crate::types::{Mat3, Vec3};
 
 /// First-order low-passes of one signal with the time constants `taus`,
 /// eq. (L.3b): `x_j' = (x - x_j) / tau_j`, exact over each step; they start
@@ -55,11 +58,8 @@ pub(crate) struct Aided {
     pub(crate) filt: LdvFilter,
     pub(crate) bias_g_b: Vec3,
     pub(crate) bias_a_b: Vec3,
-    pub(crate) prev: NavState,
-    pub(crate) dt_s: f64,
-    pub(crate) w_prev_b: Vec3,
-    pub(crate) w_cur_b: Vec3,
-    pub(crate) v_prev_n: Vec3,
+    /// The last SINS epochs (L.17)-(L.18).
+    pub(crate) hist: History,
     pub(crate) det: StationaryDetector<100>,
     pub(crate) last_nis: f64,
     pub(crate) velocity: CompensatedVelocity,
@@ -67,19 +67,52 @@ pub(crate) struct Aided {
     pub(crate) fwd_lp: LowPasses<3>,
 }
 
+/// Whether a reading can be used now.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Readiness {
+    /// The history covers its window.
+    Ready,
+    /// Its window reaches past the latest epoch: wait.
+    Wait,
+    /// Its window starts before the oldest epoch kept: drop (counted late).
+    Late,
+}
+
 impl Aided {
-    /// Use an LDV sample with `prev.t_s < t_l <= current t_s`.
+    /// Half the INS window and the IMU-clock time of a reading's window centre (L.17).
+    fn tau(&self, l: &LdvSample) -> (f64, f64) {
+        (
+            0.5 * self.filt.cfg.timing.ins_window_s,
+            self.filt.clock.tau(l.t_s),
+        )
+    }
+
+    /// Whether the history covers the window of reading `l`.
+    pub(crate) fn readiness(&self, l: &LdvSample) -> Readiness {
+        let (h, tau) = self.tau(l);
+        let (t0, t1) = self.hist.span();
+        if tau - h < t0 {
+            Readiness::Late
+        } else if tau + h > t1 {
+            Readiness::Wait
+        } else {
+            Readiness::Ready
+        }
+    }
+
+    /// Use an LDV sample whose window the history covers ([`Aided::readiness`]).
     pub(crate) fn use_ldv(&mut self, l: &LdvSample) -> LdvOutcome {
+        let (h, tau) = self.tau(l);
+        let Some(win) = self.hist.window(tau, h) else {
+            self.filt.counters.late += 1;
+            return LdvOutcome::Late;
+        };
         let a = self;
         let cur = *a.sd.state();
-        let span = (cur.t_s - a.prev.t_s).max(1e-9);
-        let alpha = ((l.t_s - a.prev.t_s) / span).clamp(0.0, 1.0);
-        // (L.15) interpolation to the LDV time.
-        let v_n = a.prev.v_n + alpha * (cur.v_n - a.prev.v_n);
-        let q = slerp(&a.prev.q_nb, &cur.q_nb, alpha);
-        let c_nb = q.to_rotation_matrix().into_inner();
-        let t_mid = cur.t_s - 0.5 * a.dt_s;
-        let w_ib_b = a.w_cur_b + (a.w_cur_b - a.w_prev_b) * ((l.t_s - t_mid) / a.dt_s);
+        // (L.17)-(L.18): the INS at the reading's time, over its window.
+        let v_n = win.v_n;
+        let c_nb = win.q_nb.to_rotation_matrix().into_inner();
+        let w_ib_b = win.w_ib_b;
         let w_ie_n = earth::w_ie_n(cur.pos.lat_rad);
         let w_eb_b = w_ib_b - c_nb.transpose() * w_ie_n;
         // The settings used below (not the whole configuration: it holds a
@@ -97,8 +130,8 @@ impl Aided {
         a.det.push_speed(l.speed_mps);
         // The compensated velocity of every reading (also those not used in
         // an update), with the calibration before this reading's update.
-        // Forward acceleration of the car over the last IMU interval (m axes).
-        let acc_n = (cur.v_n - a.v_prev_n) / a.dt_s;
+        // Acceleration of O_b over the window (n axes).
+        let acc_n = win.acc_n;
         let mis = misalignment(a.filt.cal.phi_x, a.filt.cal.phi_z, meas.exact_rotation);
         let c_nm = c_nb * mis[0];
         // (L.3b) the lateral acceleration (reading times the yaw rate, m
@@ -112,10 +145,10 @@ impl Aided {
         let accel_fwd_raw = (c_nm.transpose() * acc_n)[1];
         let v_g_fwd =
             l.speed_mps / (1.0 + cal.dk) - (w_em_m[2] * cal.l_mg_x - w_em_m[0] * cal.l_mg_z);
-        let accel_lat_lp_mps2 = a.lat_lp.push(l.t_s, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
-        let [f0, f1, f2] = a.fwd_lp.push(l.t_s, accel_fwd_raw, &PITCH_BASIS_S);
+        let accel_lat_lp_mps2 = a.lat_lp.push(tau, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
+        let [f0, f1, f2] = a.fwd_lp.push(tau, accel_fwd_raw, &PITCH_BASIS_S);
         let (accel_fwd_mps2, accel_fwd_lp_mps2) = (f0, [f1, f2]);
-        let m = measure_with(
+        let mut m = measure_with(
             &MeasInput {
                 c_nb,
                 v_n,
@@ -130,9 +163,26 @@ impl Aided {
             &meas,
             &mis,
         );
-        let sig_fwd = (frac * l.speed_mps.abs() + floor) / (1.0 + a.filt.cal.dk);
+        if a.filt.cfg.timing.estimate {
+            // (L.19) the delay and clock-rate columns.
+            let w_dot_m = mis[3] * win.w_dot_b;
+            set_time_columns(&mut m, &acc_n, &w_dot_m, l.t_s - a.filt.clock.t_ref_s);
+        }
+        // (L.9a) The reading's noise must not enter the Jacobian or the
+        // weight: both would correlate with the residual (errors in
+        // variables, a bias of order noise^2 in dk, amplified along the
+        // weakly observed dk + forward accelerometer scale). Both use the
+        // reading the SINS predicts: `y + sf r_fwd`.
+        let sf = 1.0 + a.filt.cal.dk;
+        let y = l.speed_mps;
+        let y_pred = y + sf * (m.c_nm.transpose() * m.z)[1];
+        if y.abs() > 1e-3 {
+            let col = m.h.column(idx::DK) * (y_pred / y);
+            m.h.set_column(idx::DK, &col);
+        }
+        let sig_fwd = (frac * y_pred.abs() + floor) / sf;
         a.velocity = CompensatedVelocity {
-            t_s: l.t_s,
+            t_s: tau,
             speed_g_mps: m.speed_g_mps,
             v_b_m: m.v_b_m,
             v_b_n: m.c_nm * m.v_b_m,
@@ -187,16 +237,19 @@ impl Aided {
         outcome
     }
 
-    /// Closed-loop feedback of the SINS states (A.4), also applied to the
-    /// previous epoch kept for interpolation.
+    /// Closed-loop feedback of the SINS states (A.4), also recorded for the
+    /// epochs of the history.
     fn feedback_sins(&mut self, dx: &XVec) {
         let dx15 = dx.fixed_rows::<{ idx::N_SINS }>(0).into_owned();
         let s = feedback(self.sd.state(), &dx15);
         self.sd.set_state(s);
-        self.prev = feedback(&self.prev, &dx15);
-        self.bias_g_b += dx.fixed_rows::<3>(idx::at(idx::BG));
+        let dbg: Vec3 = dx.fixed_rows::<3>(idx::at(idx::BG)).into_owned();
+        self.hist.feedback(
+            &dx.fixed_rows::<3>(idx::at(idx::PHI)).into_owned(),
+            &dx.fixed_rows::<3>(idx::at(idx::VEL)).into_owned(),
+            &dbg,
+        );
+        self.bias_g_b += dbg;
         self.bias_a_b += dx.fixed_rows::<3>(idx::at(idx::BA));
-        self.w_cur_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
-        self.w_prev_b -= dx.fixed_rows::<3>(idx::at(idx::BG));
     }
 }

@@ -36,7 +36,30 @@ impl ImuNoise {
             accel_bias_rw: 1e-6 * earth::G0 / 60.0,
         }
     }
+
+    /// With the biases drifting as first-order Gauss-Markov processes of
+    /// steady-state sigma `gyro_sigma` (rad/s), `accel_sigma` (m/s^2) and
+    /// correlation time `tau_s`, carried as the random walk of the same
+    /// spectral density at zero frequency, `q = 2 sigma^2 / tau` (F.7a):
+    /// over a drive it grows faster than the process it stands for, never
+    /// slower.
+    pub fn with_bias_drift(self, gyro_sigma: f64, accel_sigma: f64, tau_s: f64) -> Self {
+        let rw = |s: f64| (2.0 * s * s / tau_s).sqrt();
+        Self {
+            gyro_bias_rw: self.gyro_bias_rw.max(rw(gyro_sigma)),
+            accel_bias_rw: self.accel_bias_rw.max(rw(accel_sigma)),
+            ..self
+        }
+    }
 }
+
+/// Bias drift of the paper's class of IMU (data sheet, 1 sigma): gyro
+/// 0.01 deg/h, accelerometer 20 ug, correlation time 300 s.
+pub const NAV_GRADE_DRIFT: (f64, f64, f64) = (
+    0.01 * std::f64::consts::PI / 180.0 / 3600.0,
+    20e-6 * earth::G0,
+    300.0,
+);
 
 /// The partial derivatives the F blocks are built from, eq. (F.2)-(F.6).
 #[derive(Debug, Clone, Copy)]

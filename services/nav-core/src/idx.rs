@@ -65,10 +65,25 @@ pub const PITCH_SLOW: usize = 30;
 pub const ROLL_GAIN: usize = 31;
 /// Car state: roll axis to the right of O_g (m), eq. (L.3a).
 pub const ROLL_AXIS_Y: usize = 32;
+/// Time state: delay of an LDV reading's window centre behind its stamp at
+/// the start of navigation (s), eq. (L.17).
+pub const DELAY: usize = 33;
+/// Time state: rate of that delay, the IMU-to-LDV clock rate (s/s), eq. (L.17).
+pub const CLOCK_RATE: usize = 34;
+/// The time states.
+pub const TIME: Range<usize> = 33..35;
+/// IMU states, eq. (L.21)-(L.22): vertical gyro scale factor, yaw rate into
+/// the right and forward gyros, right and forward accelerometer scale
+/// factors, forward specific force into the right accelerometer
+/// ([`crate::imu_scale::ImuScale`] order).
+pub const IMU_SF: Range<usize> = 35..41;
+/// Number of IMU states.
+pub const N_IMU_SF: usize = 6;
 /// Total number of states of the calibration filter: the paper's 23 plus the
-/// ten car states (an option that is off keeps zero variance and no H
-/// entries, so the filter is then the paper's 23-state one).
-pub const N: usize = 33;
+/// ten car states, the two time states and the six IMU states (an option
+/// that is off keeps zero variance and no H entries, so the filter is then
+/// the paper's 23-state one).
+pub const N: usize = 41;
 /// The car states (slip, pitch compliance, slip mid, roll axis, pitch
 /// centre, pitch mid, slip slow, pitch slow, roll gain, roll axis right),
 /// [`crate::calib::LdvCalibration::car_array`] order.

@@ -2,9 +2,12 @@
 //! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
 use crate::calib::{CalibrationSigma, LdvCalibration, LdvModelKind};
 use crate::error_model::{self, Gdyn, ImuNoise, Mat15};
+use crate::gate_watch::GateWatch;
 use crate::idx::{self, at};
+use crate::imu_scale::{Coupling, ImuScale, ImuSpec};
 use crate::kf::{Gated, Kf};
 use crate::ldv_meas::{HMat, MeasOptions};
+use crate::ldv_time::{ClockEstimate, LdvTiming};
 use crate::propagate::{self, PropWork};
 use crate::row_noise::{RowNoise, RowNoiseConfig};
 use crate::types::{Mat3, Vec3};
@@ -25,6 +28,10 @@ pub const NHC_FLOOR_MPS: f64 = 0.012;
 pub struct LdvFilterConfig {
     /// Measurement model options.
     pub meas: MeasOptions,
+    /// The LDV's timing and the clock states (L.17)-(L.19).
+    pub timing: LdvTiming,
+    /// The IMU's scale factors and non-orthogonality (L.21)-(L.22).
+    pub imu: ImuSpec,
     /// LDV row noise as a fraction of speed (1 sigma).
     pub ldv_sigma_frac: f64,
     /// LDV row noise floor, m/s.
@@ -64,6 +71,9 @@ impl LdvFilterConfig {
         c.meas.slip_state = false;
         c.meas.pitch_state = false;
         c.meas.car_states = false;
+        c.timing = LdvTiming::at_stamp();
+        c.imu = ImuSpec::off();
+        c.noise = ImuNoise::navigation_grade();
         c.row_noise.enabled = false;
         c.nhc_sigma_lat_mps = 0.02;
         c.nhc_sigma_up_mps = 0.02;
@@ -75,6 +85,11 @@ impl LdvFilterConfig {
     pub fn any_car_state(&self) -> bool {
         let m = &self.meas;
         m.model == LdvModelKind::CarrierCentre && (m.slip_state || m.pitch_state || m.car_states)
+    }
+
+    /// Whether any state beyond the paper's 23 (car or time) is in use.
+    pub fn beyond_paper(&self) -> bool {
+        self.any_car_state() || self.timing.estimate || self.imu.estimate
     }
 }
 
@@ -92,6 +107,8 @@ impl Default for LdvFilterConfig {
                 pitch_state: true,
                 car_states: true,
             },
+            timing: LdvTiming::default(),
+            imu: ImuSpec::default(),
             ldv_sigma_frac: 1e-3,
             ldv_sigma_floor_mps: 2e-3,
             nhc_sigma_lat_mps: NHC_FLOOR_MPS,
@@ -106,7 +123,10 @@ impl Default for LdvFilterConfig {
             },
             prior_sigma: CalibrationSigma::default(),
             prior_cov: None,
-            noise: ImuNoise::navigation_grade(),
+            noise: {
+                let (g, a, tau) = crate::error_model::NAV_GRADE_DRIFT;
+                ImuNoise::navigation_grade().with_bias_drift(g, a, tau)
+            },
             converged_sigma: [phi, phi, 1.5e-5, lev, lev, lev, lev, lev],
         }
     }
@@ -156,8 +176,10 @@ pub enum LdvOutcome {
     Slow,
     /// Used in a zero-velocity update.
     Zupt,
-    /// Queued until the IMU epoch covering it arrives.
+    /// Queued until the IMU epochs covering its window arrive.
     Queued,
+    /// Its window starts before the oldest INS epoch kept: dropped (counted late).
+    Late,
     /// Received during alignment: not used.
     Aligning,
 }
@@ -177,6 +199,8 @@ pub struct LdvCounters {
     pub late: u64,
     /// Invalid (non-finite or implausible).
     pub invalid: u64,
+    /// Gate lock-outs detected and recovered from (L.20).
+    pub lockouts: u64,
 }
 
 /// The filter: covariance and the calibration estimate.
@@ -200,6 +224,14 @@ pub struct LdvFilter {
     work: PropWork,
     /// Measured row noise (L.10a)-(L.10d).
     pub noise: RowNoise,
+    /// Estimated LDV delay and clock rate (L.17).
+    pub clock: ClockEstimate,
+    /// Gate lock-out watch (L.20).
+    pub gate: GateWatch,
+    /// Estimated IMU scale factors and non-orthogonality (L.21).
+    pub imu: ImuScale,
+    /// Coupling of the IMU states over the epochs not yet propagated (L.22).
+    coupling: Coupling,
 }
 
 impl LdvFilter {
@@ -235,6 +267,15 @@ impl LdvFilter {
                 set(idx::ROLL_AXIS_Y, s.roll_axis_right);
             }
         }
+        if cfg.timing.estimate {
+            set(idx::DELAY, cfg.timing.delay_sigma_s);
+            set(idx::CLOCK_RATE, cfg.timing.rate_sigma);
+        }
+        if cfg.imu.estimate {
+            for (i, sig) in idx::IMU_SF.zip(cfg.imu.sigmas()) {
+                set(i, sig);
+            }
+        }
         if let Some(c) = &cfg.prior_cov {
             p.fixed_view_mut::<{ idx::N_CAL }, { idx::N_CAL }>(idx::CAL.start, idx::CAL.start)
                 .copy_from(c);
@@ -245,7 +286,7 @@ impl LdvFilter {
             cfg,
             counters: LdvCounters::default(),
             qc_diag: error_model::q_continuous(&cfg.noise).diagonal(),
-            n_active: if cfg.any_car_state() {
+            n_active: if cfg.beyond_paper() {
                 idx::N
             } else {
                 idx::SLIP
@@ -260,7 +301,46 @@ impl LdvFilter {
                     cfg.nhc_sigma_up_mps,
                 ],
             ),
+            clock: ClockEstimate {
+                delay_s: cfg.timing.delay_prior_s(),
+                rate: 0.0,
+                t_ref_s: 0.0,
+            },
+            gate: GateWatch::default(),
+            imu: ImuScale::default(),
+            coupling: Coupling::zeros(),
         }
+    }
+
+    /// Add one epoch's coupling of the IMU states, eq. (L.22), before its
+    /// [`LdvFilter::propagate`]; applied with the propagation of the epoch.
+    pub fn couple(&mut self, b: &Coupling) {
+        self.coupling += b;
+    }
+
+    /// `P <- (I + B) P (I + B)^T` with the accumulated coupling `B` (rows
+    /// PHI and VEL, columns IMU_SF), eq. (L.22); after the epochs' `Phi`
+    /// (their order only matters at second order in dt).
+    fn apply_coupling(&mut self) {
+        if !self.cfg.imu.estimate {
+            return;
+        }
+        const R: usize = 6;
+        const K: usize = idx::N_IMU_SF;
+        let c0 = idx::IMU_SF.start;
+        let b = self.coupling;
+        let p = &mut self.kf.p;
+        let t: SMatrix<f64, R, { idx::N }> = b * p.fixed_view::<K, { idx::N }>(c0, 0);
+        let w: SMatrix<f64, R, R> = t.fixed_view::<R, K>(0, c0) * b.transpose();
+        for r in 0..R {
+            for c in 0..idx::N {
+                p[(r, c)] += t[(r, c)];
+                p[(c, r)] += t[(r, c)];
+            }
+        }
+        let mut top = p.fixed_view_mut::<R, R>(0, 0);
+        top += w;
+        self.coupling = Coupling::zeros();
     }
 
     /// Covariance propagation over one IMU epoch with `g` from
@@ -273,14 +353,17 @@ impl LdvFilter {
     pub fn propagate(&mut self, g: &Gdyn, dt: f64) {
         match self.pending.take() {
             None => self.pending = Some((*g, dt)),
-            Some((g1, dt1)) => propagate::propagate_pair(
-                &mut self.kf.p,
-                (&g1, dt1),
-                (g, dt),
-                &self.qc_diag,
-                self.n_active,
-                &mut self.work,
-            ),
+            Some((g1, dt1)) => {
+                propagate::propagate_pair(
+                    &mut self.kf.p,
+                    (&g1, dt1),
+                    (g, dt),
+                    &self.qc_diag,
+                    self.n_active,
+                    &mut self.work,
+                );
+                self.apply_coupling();
+            }
         }
     }
 
@@ -295,6 +378,7 @@ impl LdvFilter {
                 self.n_active,
                 &mut self.work,
             );
+            self.apply_coupling();
         }
     }
 
@@ -318,6 +402,7 @@ impl LdvFilter {
         match self.gated(z, h, r, self.cfg.gate_nis) {
             Gated::Updated(out) => {
                 self.counters.updates += 1;
+                self.gate.push(false);
                 self.apply_cal(&out.dx);
                 (
                     Some(out.dx),
@@ -327,6 +412,9 @@ impl LdvFilter {
             }
             Gated::Rejected { nis, s } => {
                 self.counters.rejected += 1;
+                if self.gate.push(true) {
+                    self.recover_from_lockout();
+                }
                 (None, LdvOutcome::Gated { nis }, Some(s))
             }
             Gated::Singular => (None, LdvOutcome::Gated { nis: f64::INFINITY }, None),
@@ -378,6 +466,46 @@ impl LdvFilter {
         c.pitch_slow += dx[idx::PITCH_SLOW];
         c.roll_gain += dx[idx::ROLL_GAIN];
         c.roll_axis_right += dx[idx::ROLL_AXIS_Y];
+        self.clock.delay_s += dx[idx::DELAY];
+        self.clock.rate += dx[idx::CLOCK_RATE];
+        for (k, i) in idx::IMU_SF.enumerate() {
+            self.imu.x[k] += dx[i];
+        }
+    }
+
+    /// 1-sigma of the IMU states ([`idx::IMU_SF`] order; 0 when not estimated).
+    pub fn sigma_imu(&self) -> [f64; idx::N_IMU_SF] {
+        std::array::from_fn(|k| {
+            let i = idx::IMU_SF.start + k;
+            self.kf.p[(i, i)].max(0.0).sqrt()
+        })
+    }
+
+    /// Recovery from a gate lock-out, eq. (L.20): the states that a cascade
+    /// drives wrong with a collapsed sigma (scale factor, delay, clock rate,
+    /// and the velocity) get their prior variance back, so that the next
+    /// readings pass the gate and pull them back.
+    fn recover_from_lockout(&mut self) {
+        self.counters.lockouts += 1;
+        let p = &mut self.kf.p;
+        let add = |p: &mut PMat, i: usize, sig: f64| p[(i, i)] += sig * sig;
+        add(p, idx::DK, self.cfg.prior_sigma.dk);
+        for i in idx::VEL {
+            add(p, i, crate::gate_watch::RECOVERY_VEL_SIGMA_MPS);
+        }
+        if self.cfg.timing.estimate {
+            add(p, idx::DELAY, self.cfg.timing.delay_sigma_s);
+            add(p, idx::CLOCK_RATE, self.cfg.timing.rate_sigma);
+        }
+    }
+
+    /// 1-sigma of the delay and the clock rate (0 when not estimated).
+    pub fn sigma_time(&self) -> [f64; 2] {
+        let p = &self.kf.p;
+        [
+            p[(idx::DELAY, idx::DELAY)].max(0.0).sqrt(),
+            p[(idx::CLOCK_RATE, idx::CLOCK_RATE)].max(0.0).sqrt(),
+        ]
     }
 
     /// Full covariance at the latest epoch (completes a waiting propagation).

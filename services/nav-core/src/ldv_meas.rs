@@ -83,6 +83,9 @@ pub struct MeasOut {
     pub v_b_m: Vec3,
     /// Body rate relative to e in m axes.
     pub w_em_m: Vec3,
+    /// `du/dw`: the LDV-derived velocity `u` of O_b (m axes) against the
+    /// rate `w_em_m`, the reading held.
+    pub du_dw_m: Mat3,
 }
 
 /// `c_bm` (m to b) and its derivatives with respect to phi_x and phi_z,
@@ -257,16 +260,22 @@ pub fn measure_with(
         speed_g_mps: v,
         v_b_m: u,
         w_em_m: w,
+        du_dw_m: g_w,
     }
 }
 
-/// Measurement noise in n axes, eq. (L.10): independent rows in m axes
-/// (lateral NHC, LDV, vertical NHC) rotated into n: `R_n = c_nm R_m c_nm^T`.
-pub fn r_n(c_nm: &Mat3, sigma_lat: f64, sigma_fwd: f64, sigma_up: f64) -> Mat3 {
-    let rm = Mat3::from_diagonal(&Vec3::new(
-        sigma_lat * sigma_lat,
-        sigma_fwd * sigma_fwd,
-        sigma_up * sigma_up,
-    ));
-    c_nm * rm * c_nm.transpose()
+/// The time columns, eq. (L.19). Only the reading is late, not the NHC: the
+/// lateral and vertical rows hold at any time, so only the forward row moves
+/// with the time the reading is taken at. With the reading held, its
+/// residual moves as the forward component (m axes) of
+/// `dZ/dtau = a_n - c_nm (w x u + du/dw w')` (the SINS acceleration less the
+/// rotation and the rate change of the LDV-derived velocity); the delay
+/// column is that row in n axes, the clock rate's that times the time since
+/// `t_ref` (`dt_ref_s`).
+pub fn set_time_columns(out: &mut MeasOut, acc_n: &Vec3, w_dot_m: &Vec3, dt_ref_s: f64) {
+    let dz_m =
+        out.c_nm.transpose() * acc_n - (out.w_em_m.cross(&out.v_b_m) + out.du_dw_m * w_dot_m);
+    let dz = out.c_nm.column(1) * dz_m[1];
+    out.h.set_column(idx::DELAY, &dz);
+    out.h.set_column(idx::CLOCK_RATE, &(dz * dt_ref_s));
 }

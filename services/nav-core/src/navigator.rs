@@ -2,17 +2,23 @@
 //! calibration of the LDV's scale factor, misalignment and lever arms.
 //! Push API: [`Navigator::push_imu`], [`Navigator::push_ldv`], [`Navigator::state`].
 //!
-//! Time rules: IMU epochs strictly in time order. An LDV sample at `t_l` is
-//! used at the first IMU epoch `t_k >= t_l` with the SINS velocity, attitude
-//! and rate interpolated to `t_l` (L.15); one that arrives before that epoch
-//! waits in a fixed queue; one older than the previous epoch is late and dropped.
-use crate::aiding::{Aided, LowPasses};
+//! Time rules: IMU epochs strictly in time order. An LDV sample stamped
+//! `t_l` describes the INS over a window centred at `tau = t_l - d(t_l)`
+//! on the IMU clock (L.17): it is used as soon as the IMU epochs cover that
+//! window, with the SINS taken from the history of the last epochs (L.15),
+//! (L.18); one that arrives before that waits in a fixed queue; one whose
+//! window starts before the oldest epoch kept is late and dropped.
+use crate::aiding::{Aided, LowPasses, Readiness};
 use crate::align;
 use crate::calib::LdvCalibration;
 use crate::error::NavError;
 use crate::error_model;
+use crate::gate_watch::GateWatch;
+use crate::history::History;
+use crate::imu_scale::ImuScale;
 use crate::ins::{check_imu, Ins, InsConfig, Phase};
 use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvFilterConfig, LdvOutcome};
+use crate::ldv_time::ClockEstimate;
 use crate::rotation::{euler_from_c_nb, Euler};
 use crate::row_noise::RowNoiseReport;
 use crate::stationary::{StationaryConfig, StationaryDetector};
@@ -84,9 +90,21 @@ pub struct NavigatorState {
     pub velocity: CompensatedVelocity,
     /// The LDV/NHC rows' measured noise (L.10a)-(L.10d).
     pub row_noise: RowNoiseReport,
+    /// Estimated LDV delay and IMU-to-LDV clock rate (L.17).
+    pub clock: ClockEstimate,
+    /// Their 1-sigma (0 when not estimated).
+    pub clock_sigma: [f64; 2],
+    /// Gate lock-out watch (L.20).
+    pub gate: GateWatch,
+    /// Estimated IMU scale factors and non-orthogonality (L.21).
+    pub imu_scale: ImuScale,
+    /// Their 1-sigma (0 when not estimated).
+    pub imu_scale_sigma: [f64; crate::idx::N_IMU_SF],
 }
 
-const QUEUE: usize = 8;
+/// Readings waiting for the IMU: 0.32 s of them at 100 Hz (a reading
+/// stamped ahead of the IMU clock by up to that).
+const QUEUE: usize = 32;
 
 /// The navigator (`Clone`: a snapshot to replay from).
 #[derive(Clone)]
@@ -95,6 +113,9 @@ pub struct Navigator {
     ins: Ins,
     aided: Option<Aided>,
     queue: [Option<LdvSample>; QUEUE],
+    /// The stationary detector from the start: it learns the IMU's spread
+    /// at rest during the alignment (S.2) and goes on into navigation.
+    det: StationaryDetector<100>,
     last_t_s: Option<f64>,
     rejected_imu: u64,
     ldv_dropped_queue: u64,
@@ -123,6 +144,12 @@ impl Navigator {
         pos("ldv.prior_sigma.phi", l.prior_sigma.phi)?;
         pos("ldv.prior_sigma.dk", l.prior_sigma.dk)?;
         pos("ldv.prior_sigma.lever", l.prior_sigma.lever)?;
+        l.timing
+            .check()
+            .map_err(|(field, reason)| NavError::Config { field, reason })?;
+        l.imu
+            .check()
+            .map_err(|(field, reason)| NavError::Config { field, reason })?;
         if !l.prior.is_finite() {
             return Err(NavError::Config {
                 field: "ldv.prior",
@@ -140,6 +167,10 @@ impl Navigator {
             cfg,
             aided: None,
             queue: [None; QUEUE],
+            det: StationaryDetector::new(StationaryConfig {
+                speed_max: 0.01,
+                ..StationaryConfig::default()
+            }),
             last_t_s: None,
             rejected_imu: 0,
             ldv_dropped_queue: 0,
@@ -155,22 +186,18 @@ impl Navigator {
         self.last_t_s = Some(s.t_s);
         let Some(a) = self.aided.as_mut() else {
             self.ins.push_imu(s)?;
+            self.det.push_imu(s);
             if let Some((sd, p15)) = self.ins.aligned() {
                 let st = self.ins.state();
+                let mut filt = LdvFilter::new(&p15, self.cfg.ldv);
+                filt.clock.t_ref_s = sd.state().t_s;
                 self.aided = Some(Aided {
-                    prev: *sd.state(),
+                    hist: History::new(sd.state()),
                     sd,
-                    filt: LdvFilter::new(&p15, self.cfg.ldv),
+                    filt,
                     bias_g_b: st.bias_g_b,
                     bias_a_b: st.bias_a_b,
-                    dt_s: s.dt_s,
-                    w_prev_b: (s.d_theta_b / s.dt_s) - st.bias_g_b,
-                    w_cur_b: (s.d_theta_b / s.dt_s) - st.bias_g_b,
-                    v_prev_n: Vec3::zeros(),
-                    det: StationaryDetector::new(StationaryConfig {
-                        speed_max: 0.01,
-                        ..StationaryConfig::default()
-                    }),
+                    det: self.det.clone(),
                     last_nis: 0.0,
                     velocity: CompensatedVelocity::default(),
                     lat_lp: LowPasses::new(),
@@ -190,24 +217,26 @@ impl Navigator {
     /// (`scripts/filter_instructions.sh`).
     #[inline(never)]
     fn navigate_epoch(a: &mut Aided, queue: &mut [Option<LdvSample>; QUEUE], s: &ImuIncrement) {
-        let inc = align::correct(s, &a.bias_g_b, &a.bias_a_b);
-        a.prev = *a.sd.state();
-        a.v_prev_n = a.prev.v_n;
+        // Biases, then (L.21) scale factors and non-orthogonality.
+        let inc = a
+            .filt
+            .imu
+            .correct(&align::correct(s, &a.bias_g_b, &a.bias_a_b));
+        let s0 = *a.sd.state();
+        if a.filt.cfg.imu.estimate {
+            a.filt.couple(&ImuScale::coupling(&s0.c_nb(), &inc));
+        }
         let (t0, r0) = a.sd.update(&inc);
-        let s0 = a.prev;
         let f_n = s0.c_nb() * inc.d_v_b / inc.dt_s;
         let f = error_model::f_top_t(&s0.c_nb(), &s0.v_n, &s0.pos, (&t0, &r0), &f_n);
         let g = error_model::transition(&f, inc.dt_s);
         a.filt.propagate(&g, inc.dt_s);
-        a.dt_s = inc.dt_s;
-        a.w_prev_b = a.w_cur_b;
-        a.w_cur_b = inc.d_theta_b / inc.dt_s;
+        a.hist.push(a.sd.state(), &inc.d_theta_b);
         a.det.push_imu(&inc);
-        // Queued LDV samples now covered by this epoch, oldest first; one
-        // older than the previous epoch (possible after an IMU gap) is late.
+        // Queued LDV samples whose window this epoch completes, oldest first.
         loop {
             let next = (0..QUEUE)
-                .filter(|&i| queue[i].is_some_and(|l| l.t_s <= s.t_s))
+                .filter(|&i| queue[i].is_some_and(|l| a.readiness(&l) != Readiness::Wait))
                 .min_by(|&i, &j| {
                     let (ti, tj) = (
                         queue[i].map_or(0.0, |q| q.t_s),
@@ -217,7 +246,7 @@ impl Navigator {
                 });
             let Some(i) = next else { break };
             let Some(l) = queue[i].take() else { break };
-            if l.t_s <= a.prev.t_s {
+            if a.readiness(&l) == Readiness::Late {
                 a.filt.counters.late += 1;
             } else {
                 a.use_ldv(&l);
@@ -228,6 +257,9 @@ impl Navigator {
     /// Push one LDV reading.
     pub fn push_ldv(&mut self, l: &LdvSample) -> Result<LdvOutcome, NavError> {
         let Some(a) = self.aided.as_mut() else {
+            if l.speed_mps.is_finite() {
+                self.det.push_speed(l.speed_mps);
+            }
             return Ok(LdvOutcome::Aligning);
         };
         if !(l.t_s.is_finite() && l.speed_mps.is_finite()) || l.speed_mps.abs() > 150.0 {
@@ -237,16 +269,16 @@ impl Navigator {
                 t_s: l.t_s,
             });
         }
-        let t_k = a.sd.state().t_s;
-        if l.t_s <= t_k {
-            if l.t_s <= a.prev.t_s {
+        match a.readiness(l) {
+            Readiness::Late => {
                 a.filt.counters.late += 1;
                 return Err(NavError::NonMonotonic {
                     t_s: l.t_s,
-                    prev_s: a.prev.t_s,
+                    prev_s: a.hist.span().0,
                 });
             }
-            return Ok(a.use_ldv(l));
+            Readiness::Ready => return Ok(a.use_ldv(l)),
+            Readiness::Wait => {}
         }
         match self.queue.iter_mut().find(|q| q.is_none()) {
             Some(slot) => *slot = Some(*l),
@@ -312,6 +344,11 @@ impl Navigator {
                     last_nis: f64::NAN,
                     velocity: CompensatedVelocity::default(),
                     row_noise: RowNoiseReport::default(),
+                    clock: ClockEstimate::default(),
+                    clock_sigma: [f64::NAN; 2],
+                    gate: GateWatch::default(),
+                    imu_scale: ImuScale::default(),
+                    imu_scale_sigma: [f64::NAN; crate::idx::N_IMU_SF],
                 }
             }
             Some(a) => {
@@ -331,6 +368,11 @@ impl Navigator {
                     last_nis: a.last_nis,
                     velocity: a.velocity,
                     row_noise: a.filt.noise.report(),
+                    clock: a.filt.clock,
+                    clock_sigma: a.filt.sigma_time(),
+                    gate: a.filt.gate,
+                    imu_scale: a.filt.imu,
+                    imu_scale_sigma: a.filt.sigma_imu(),
                 }
             }
         }

@@ -138,9 +138,14 @@ fn queued_ldv_samples_are_used_in_time_order() {
     let mut ins = InsConfig::new(rec.config.start);
     ins.static_s = 10.0;
     ins.coarse_s = 2.0;
+    // Readings at their stamps (no window): each waits for the one epoch
+    // that covers it (the windowed default waits for half a window more).
     let mut nav = Navigator::new(NavigatorConfig {
         ins,
-        ldv: Default::default(),
+        ldv: nav_core::ldv_filter::LdvFilterConfig {
+            timing: nav_core::ldv_time::LdvTiming::at_stamp(),
+            ..Default::default()
+        },
     })
     .unwrap();
     let k = 3800; // 19 s: moving at 5 m/s

@@ -3,7 +3,7 @@
 //! parameter drawn from its range), random IMU biases and noise, and a true
 //! calibration drawn from the filter's prior, run through the navigator and
 //! judged against the truth with the rules of the test tier.
-use crate::{drives, simulate, ImuErrors, SimConfig, VehicleDynamics};
+use crate::{drives, simulate, Effects, ImuErrors, SensorRealism, SimConfig, VehicleDynamics};
 use nav_core::calib::{CalibrationSigma, LdvCalibration, ROLL_AXIS_PRIOR};
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_core::navigator::NavigatorState;
@@ -72,6 +72,11 @@ pub struct RunResult {
     pub gated: u64,
     /// ZUPTs.
     pub zupts: u64,
+    /// Error of the estimated delay (at the start of navigation, s) and of
+    /// the clock rate (s/s), (L.17).
+    pub time_err: [f64; 2],
+    /// Their 1 sigma (0 when not estimated).
+    pub time_sigma: [f64; 2],
     /// The final navigator state.
     pub state: NavigatorState,
     /// Drive length, m.
@@ -97,6 +102,14 @@ pub fn sim_config(seed: u64, car: Car) -> SimConfig {
     if car == Car::Realistic {
         cfg.dynamics = VehicleDynamics::realistic(seed);
     }
+    cfg
+}
+
+/// [`sim_config`] with the real-sensor effects `on` drawn for this seed
+/// (the sways inside the first `static_s` seconds).
+pub fn sim_config_sensors(seed: u64, car: Car, on: Effects, static_s: f64) -> SimConfig {
+    let mut cfg = sim_config(seed, car);
+    cfg.realism = SensorRealism::draw(seed, on, static_s);
     cfg
 }
 
@@ -152,7 +165,30 @@ impl RunLength {
 /// Run seed `seed` of `car` through a navigator with `ldv` (its prior
 /// replaced by [`with_mc_prior`]) on a town drive of `len`.
 pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig, len: RunLength) -> RunResult {
-    let cfg = sim_config(seed, car);
+    run_sensors(seed, car, Effects::NONE, ldv, len)
+}
+
+/// [`run`] with the real-sensor effects `on` (issue 15).
+pub fn run_sensors(
+    seed: u64,
+    car: Car,
+    on: Effects,
+    ldv: LdvFilterConfig,
+    len: RunLength,
+) -> RunResult {
+    run_traced(seed, car, on, ldv, len, |_, _| {})
+}
+
+/// [`run_sensors`] calling `each` after every IMU epoch (index, navigator).
+pub fn run_traced(
+    seed: u64,
+    car: Car,
+    on: Effects,
+    ldv: LdvFilterConfig,
+    len: RunLength,
+    each: impl FnMut(usize, &mut nav_core::navigator::Navigator),
+) -> RunResult {
+    let cfg = sim_config_sensors(seed, car, on, len.static_s);
     let roll = if car == Car::Ideal {
         0.4f64.to_radians()
     } else {
@@ -168,7 +204,7 @@ pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig, len: RunLength) -> RunResu
         ldv: with_mc_prior(ldv),
     })
     .expect("valid configuration");
-    crate::replay::replay(&rec, &mut nav, |_, _| {});
+    crate::replay::replay(&rec, &mut nav, each);
     let st = nav.state();
     judge_state(seed, car, &cfg, st, rec.distance_m())
 }
@@ -192,6 +228,13 @@ pub fn judge_state(
         converged[i] = st.converged[i];
     }
     err[8] = (e[6] - e[3]) - (t[6] - t[3]);
+    let ck = &st.clock;
+    let time_err = [
+        ck.delay_s - cfg.realism.true_delay(ck.t_ref_s),
+        ck.rate
+            - (cfg.realism.true_delay(ck.t_ref_s + 1000.0) - cfg.realism.true_delay(ck.t_ref_s))
+                / 1000.0,
+    ];
     let c = &st.cal_cov;
     sigma[8] = (c[(6, 6)] + c[(3, 3)] - 2.0 * c[(3, 6)]).max(0.0).sqrt();
     RunResult {
@@ -203,6 +246,8 @@ pub fn judge_state(
         updates: st.counters.updates,
         gated: st.counters.rejected,
         zupts: st.counters.zupts,
+        time_err,
+        time_sigma: st.clock_sigma,
         state: st,
         distance_m,
     }
@@ -263,6 +308,24 @@ pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
                     NAMES[i],
                     r.err[i],
                     tight_bound(i)
+                ));
+            }
+        }
+    }
+    for r in runs {
+        let tried = r.updates + r.gated;
+        if tried > 0 && r.gated as f64 > 0.02 * tried as f64 {
+            v.bad.push(format!(
+                "seed {} {:?}: {} of {tried} readings gated (> 2 %)",
+                r.seed, r.car, r.gated
+            ));
+        }
+        for (i, name) in ["delay", "clock rate"].iter().enumerate() {
+            let z = r.time_err[i] / r.time_sigma[i];
+            if r.time_sigma[i] > 0.0 && !(z.abs() <= 4.0) {
+                v.bad.push(format!(
+                    "seed {} {:?}: {name} error at {z:+.1} sigma",
+                    r.seed, r.car
                 ));
             }
         }

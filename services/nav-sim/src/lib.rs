@@ -10,6 +10,7 @@ pub mod car;
 pub mod drives;
 pub mod family;
 pub mod profile;
+pub mod realism;
 pub mod replay;
 pub mod sensors;
 pub mod truth;
@@ -22,6 +23,7 @@ use profile::Profile;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+pub use realism::{Effects, SensorRealism};
 pub use sensors::{ImuErrors, LdvFaults, LdvModel, ReferenceModel};
 use truth::Mounting;
 
@@ -48,6 +50,9 @@ pub struct SimConfig {
     pub dynamics: VehicleDynamics,
     /// Reference model.
     pub reference: ReferenceModel,
+    /// Real sensors and clocks (vibration, sways, scale factors, drift,
+    /// LDV window and latency, IMU crystal).
+    pub realism: SensorRealism,
     /// Seed of all random streams.
     pub seed: u64,
 }
@@ -66,6 +71,7 @@ impl SimConfig {
             ldv_faults: LdvFaults::default(),
             dynamics: VehicleDynamics::default(),
             reference: ReferenceModel::default(),
+            realism: SensorRealism::default(),
             seed,
         }
     }
@@ -160,16 +166,22 @@ pub struct Recording {
 }
 
 impl Recording {
-    /// Truth nearest to time `t`.
+    /// Truth nearest to (true) time `t`.
     pub fn truth_at(&self, t: f64) -> &TruthEpoch {
-        let dt = 1.0 / self.config.imu_rate_hz;
+        let dt = self
+            .config
+            .realism
+            .imu_true_period(1.0 / self.config.imu_rate_hz);
         let i = ((t / dt).round().max(0.0) as usize).min(self.truth.len() - 1);
         &self.truth[i]
     }
 
     /// Distance travelled by O_g, m.
     pub fn distance_m(&self) -> f64 {
-        let dt = 1.0 / self.config.imu_rate_hz;
+        let dt = self
+            .config
+            .realism
+            .imu_true_period(1.0 / self.config.imu_rate_hz);
         self.truth.iter().map(|t| t.speed_mps * dt).sum()
     }
 }
@@ -181,7 +193,10 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
         "substeps must be even and >= 2"
     );
     let mount = cfg.mounting();
-    let dt = 1.0 / cfg.imu_rate_hz;
+    let real = &cfg.realism;
+    // The IMU's nominal period on its own counter, and in true time (T.21).
+    let dt_nom = 1.0 / cfg.imu_rate_hz;
+    let dt = real.imu_true_period(dt_nom);
     let n = (profile.duration_s() / dt).round() as usize;
     let k_sub = cfg.substeps;
     let h = dt / k_sub as f64;
@@ -204,11 +219,23 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
     let mut imu = Vec::with_capacity(n);
     truth_v.push(epoch(0.0, &pos_g, &node));
     let (sig_g, sig_a) = (cfg.imu.arw * dt.sqrt(), cfg.imu.vrw * dt.sqrt());
+    // What the IMU case senses at a node: the body's rate and specific
+    // force, or with the case's own motion (T.17)-(T.18).
+    let sensed = |t: f64, nd: &truth::Node| -> (Vec3, Vec3) {
+        if real.case_moves() {
+            let speed = truth::body(&motion, t).speed_mps;
+            real.case_outputs(t, speed, &nd.w_ib_b, &nd.f_b)
+        } else {
+            (nd.w_ib_b, nd.f_b)
+        }
+    };
+    let mut drift = realism::DriftState::new(real.drift, cfg.seed);
     for k in 1..=n {
         let t0 = (k - 1) as f64 * dt;
         // Composite Simpson over the sub-grid: weights h/3 * (1, 4, 2, ..., 4, 1).
-        let mut dth = node.w_ib_b * (h / 3.0);
-        let mut dv = node.f_b * (h / 3.0);
+        let (w0, f0) = sensed(t0, &node);
+        let mut dth = w0 * (h / 3.0);
+        let mut dv = f0 * (h / 3.0);
         for j in 1..=k_sub {
             let tj = t0 + (j - 1) as f64 * h;
             pos_g = truth::rk4_step(&motion, tj, h, &pos_g);
@@ -220,18 +247,22 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
             } else {
                 2.0
             };
-            dth += node.w_ib_b * (w * h / 3.0);
-            dv += node.f_b * (w * h / 3.0);
+            let (wj, fj) = sensed(t0 + j as f64 * h, &node);
+            dth += wj * (w * h / 3.0);
+            dv += fj * (w * h / 3.0);
         }
         let t1 = k as f64 * dt;
         truth_v.push(epoch(t1, &pos_g, &node));
         let ng = Vec3::new(gauss(), gauss(), gauss()) * sig_g;
         let na = Vec3::new(gauss(), gauss(), gauss()) * sig_a;
+        let (bg, ba) = drift.step(dt);
+        // (T.19) scale factors and non-orthogonality act on the increments;
+        // (T.21) the stamp is the IMU's counter.
         imu.push(ImuIncrement {
-            t_s: t1,
-            dt_s: dt,
-            d_theta_b: dth + cfg.imu.gyro_bias_b * dt + ng,
-            d_v_b: dv + cfg.imu.accel_bias_b * dt + na,
+            t_s: k as f64 * dt_nom + real.imu_clock_offset_s,
+            dt_s: dt_nom,
+            d_theta_b: real.gyro_matrix * dth + (cfg.imu.gyro_bias_b + bg) * dt + ng,
+            d_v_b: real.accel_matrix * dv + (cfg.imu.accel_bias_b + ba) * dt + na,
         });
     }
 
@@ -241,18 +272,29 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
     let mut ldv = Vec::new();
     let dtl = 1.0 / cfg.ldv.rate_hz;
     let mut j = 1u64;
+    let (win, lat) = (real.ldv_window_s, real.ldv_latency_s);
+    let truth_near = |t: f64| &truth_v[((t / dt).round().max(0.0) as usize).min(n)];
     loop {
+        // `t` is the end of the reading's window; its stamp is `t + lat` (T.20).
         let t = j as f64 * dtl + cfg.ldv.t_offset_s;
-        if t > t_end {
+        if t + lat > t_end {
             break;
         }
         let f = &cfg.ldv_faults;
         let in_dropout = f.dropout_every_s > 0.0
             && t > f.first_dropout_s
             && (t - f.first_dropout_s) % f.dropout_every_s < f.dropout_len_s;
-        if t > 0.0 && !in_dropout {
-            let tr = &truth_v[((t / dt).round() as usize).min(n)];
-            let v_om = truth::v_om_m(&motion, &mount, t, &tr.pos_g);
+        if t - win > 0.0 && !in_dropout {
+            // The forward speed of O_m over the window (Simpson, 4 intervals).
+            let v_om = if win > 0.0 {
+                const W: [f64; 5] = [1.0, 4.0, 2.0, 4.0, 1.0];
+                (0..5).fold(Vec3::zeros(), |acc, i| {
+                    let ti = t - win + win * i as f64 / 4.0;
+                    acc + truth::v_om_m(&motion, &mount, ti, &truth_near(ti).pos_g) * (W[i] / 12.0)
+                })
+            } else {
+                truth::v_om_m(&motion, &mount, t, &truth_near(t).pos_g)
+            };
             let true_speed = (1.0 + cfg.ldv.dk) * v_om[1];
             let noise: f64 = StandardNormal.sample(&mut rng_l);
             let mut reading = true_speed + noise * cfg.ldv.noise_frac * v_om[1].abs();
@@ -266,7 +308,7 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
                 reading += sign * f.outlier_mps;
             }
             ldv.push(LdvReading {
-                t_s: t,
+                t_s: t + lat,
                 speed_mps: reading,
             });
         }

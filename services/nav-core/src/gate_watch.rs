@@ -1,0 +1,63 @@
+//! Gate lock-out watch, eq. (L.20) of `docs/ldv-filter.md`. A filter whose
+//! state went wrong with a collapsed sigma rejects most readings at its
+//! gate and so never comes back (the cascade of a late LDV: dk takes up the
+//! delay at a pull-away, then gates its own correction). The NIS gate may
+//! reject 0.1 % of the readings of a consistent filter; the watch counts the
+//! rejected fraction over blocks of update attempts and declares a lock-out
+//! when a block rejects more than [`LOCKOUT_FRACTION`].
+//!
+//! What it does then is the filter's ([`crate::ldv_filter::LdvFilter`]):
+//! it gives the states that a cascade corrupts their prior variance back.
+
+/// Update attempts per block: 2 s of readings at 100 Hz.
+pub const BLOCK: u32 = 200;
+/// Rejected fraction of a block that is a lock-out.
+pub const LOCKOUT_FRACTION: f64 = 0.3;
+/// Velocity sigma added on recovery, m/s per axis.
+pub const RECOVERY_VEL_SIGMA_MPS: f64 = 0.05;
+
+/// Counts over the current block; the verdict of the last complete one.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GateWatch {
+    attempts: u32,
+    rejected: u32,
+    /// Rejected fraction of the last complete block.
+    pub last_fraction: f64,
+    /// The last complete block was a lock-out (an alarm until a block passes).
+    pub locked_out: bool,
+}
+
+impl GateWatch {
+    /// Count one update attempt; true when it completes a block that is a
+    /// lock-out (recover now).
+    pub fn push(&mut self, rejected: bool) -> bool {
+        self.attempts += 1;
+        self.rejected += u32::from(rejected);
+        if self.attempts < BLOCK {
+            return false;
+        }
+        self.last_fraction = f64::from(self.rejected) / f64::from(self.attempts);
+        self.locked_out = self.last_fraction > LOCKOUT_FRACTION;
+        self.attempts = 0;
+        self.rejected = 0;
+        self.locked_out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_block_mostly_rejected_is_a_lockout_and_a_good_one_clears_it() {
+        let mut w = GateWatch::default();
+        let hits: Vec<bool> = (0..BLOCK).map(|i| w.push(i % 2 == 0)).collect();
+        assert_eq!(hits.iter().filter(|&&h| h).count(), 1);
+        assert!(hits[BLOCK as usize - 1] && w.locked_out);
+        assert!((w.last_fraction - 0.5).abs() < 1e-12);
+        for i in 0..BLOCK {
+            assert!(!w.push(i % 100 == 0));
+        }
+        assert!(!w.locked_out && w.last_fraction == 0.01);
+    }
+}
