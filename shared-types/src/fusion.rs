@@ -201,6 +201,11 @@ pub mod alarms {
     /// (docs/ldv-filter.md, "Diagnostics"); the calibration's sigmas are
     /// then not to be trusted.
     pub const MODEL_MISMATCH: u32 = 1 << 6;
+    /// The NIS gate rejected most readings of a 2 s block (a state gone
+    /// wrong with a collapsed sigma); the filter reopened dk, the delay and
+    /// the clock rate to recover (docs/ldv-filter.md, (L.20)). Active while
+    /// the last block was a lock-out.
+    pub const GATE_LOCKOUT: u32 = 1 << 7;
 }
 
 /// Health of fusiond (`ldvnav/status`), at 1 Hz. Counters are totals since start.

@@ -5,6 +5,7 @@ use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_core::navigator::NavigatorConfig;
 use nav_core::preset::FilterModel;
+use nav_core::spec::SensorSpec;
 use nav_core::{Geodetic, InsConfig};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -76,6 +77,88 @@ pub struct Output {
     pub nav_divisor: u32,
 }
 
+/// The IMU's data sheet (1 sigma), for the realistic model's IMU states
+/// and bias drift (docs/services.md, `[imu]`).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImuSection {
+    /// Gyro scale factor, ppm.
+    pub gyro_scale_ppm: f64,
+    /// Gyro non-orthogonality, arcsec.
+    pub gyro_nonorth_arcsec: f64,
+    /// Accelerometer scale factor, ppm.
+    pub accel_scale_ppm: f64,
+    /// Accelerometer non-orthogonality, arcsec.
+    pub accel_nonorth_arcsec: f64,
+    /// Gyro bias instability, deg/h.
+    pub gyro_bias_drift_deg_h: f64,
+    /// Accelerometer bias instability, micro-g.
+    pub accel_bias_drift_ug: f64,
+    /// Bias correlation time, s.
+    pub bias_drift_tau_s: f64,
+}
+
+/// The LDV's timing (docs/services.md, `[ldv]`).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct LdvSection {
+    /// Averaging window, ms.
+    pub window_ms: f64,
+    /// Latency from the window's end to the stamp, ms.
+    pub latency_ms: f64,
+    /// Prior sigma of the delay, ms.
+    pub delay_sigma_ms: f64,
+    /// Prior sigma of the IMU-to-LDV clock rate, ppm.
+    pub clock_rate_sigma_ppm: f64,
+}
+
+impl Default for ImuSection {
+    fn default() -> Self {
+        let d = SensorSpec::default();
+        Self {
+            gyro_scale_ppm: d.gyro_scale_ppm,
+            gyro_nonorth_arcsec: d.gyro_nonorth_arcsec,
+            accel_scale_ppm: d.accel_scale_ppm,
+            accel_nonorth_arcsec: d.accel_nonorth_arcsec,
+            gyro_bias_drift_deg_h: d.gyro_bias_drift_deg_h,
+            accel_bias_drift_ug: d.accel_bias_drift_ug,
+            bias_drift_tau_s: d.bias_drift_tau_s,
+        }
+    }
+}
+
+impl Default for LdvSection {
+    fn default() -> Self {
+        let d = SensorSpec::default();
+        Self {
+            window_ms: d.ldv_window_ms,
+            latency_ms: d.ldv_latency_ms,
+            delay_sigma_ms: d.ldv_delay_sigma_ms,
+            clock_rate_sigma_ppm: d.clock_rate_sigma_ppm,
+        }
+    }
+}
+
+impl FusionConfig {
+    /// The data sheets as nav-core takes them.
+    pub fn sensor_spec(&self) -> SensorSpec {
+        let (i, l) = (&self.imu, &self.ldv);
+        SensorSpec {
+            gyro_scale_ppm: i.gyro_scale_ppm,
+            gyro_nonorth_arcsec: i.gyro_nonorth_arcsec,
+            accel_scale_ppm: i.accel_scale_ppm,
+            accel_nonorth_arcsec: i.accel_nonorth_arcsec,
+            gyro_bias_drift_deg_h: i.gyro_bias_drift_deg_h,
+            accel_bias_drift_ug: i.accel_bias_drift_ug,
+            bias_drift_tau_s: i.bias_drift_tau_s,
+            ldv_window_ms: l.window_ms,
+            ldv_latency_ms: l.latency_ms,
+            ldv_delay_sigma_ms: l.delay_sigma_ms,
+            clock_rate_sigma_ppm: l.clock_rate_sigma_ppm,
+        }
+    }
+}
+
 /// Calibration persistence.
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -104,6 +187,12 @@ pub struct FusionConfig {
     /// Persistence.
     #[serde(default)]
     pub calibration: Persistence,
+    /// IMU data sheet.
+    #[serde(default)]
+    pub imu: ImuSection,
+    /// LDV timing.
+    #[serde(default)]
+    pub ldv: LdvSection,
 }
 
 fn d_static() -> f64 {
@@ -222,6 +311,7 @@ impl FusionConfig {
             return Err(bad("output.nav_divisor", "must be >= 1"));
         }
         positive("calibration.save_period_s", self.calibration.save_period_s)?;
+        self.navigator()?;
         Ok(())
     }
 
@@ -247,6 +337,21 @@ impl FusionConfig {
         }
         ldv.gate_nis = f.gate_nis;
         ldv.min_speed_mps = f.min_speed_mps;
+        self.sensor_spec().apply(&mut ldv).map_err(|e| match e {
+            nav_core::NavError::Config { field, reason } if field.contains('.') => {
+                bad(field, reason)
+            }
+            nav_core::NavError::Config { field, reason } => {
+                let section = if field.starts_with("ldv_") || field.starts_with("clock") {
+                    "ldv."
+                } else {
+                    "imu."
+                };
+                let name = field.strip_prefix("ldv_").unwrap_or(field);
+                bad(&format!("{section}{name}"), reason)
+            }
+            other => FusionError::from(other),
+        })?;
         Ok(NavigatorConfig { ins, ldv })
     }
 }

@@ -87,7 +87,7 @@ pub fn velocity_msg(
         LdvOutcome::Gated { .. } => velocity_flags::GATED,
         LdvOutcome::Zupt => velocity_flags::ZUPT | velocity_flags::LOW_SPEED,
         LdvOutcome::Slow => velocity_flags::LOW_SPEED,
-        LdvOutcome::Queued | LdvOutcome::Aligning => 0,
+        LdvOutcome::Queued | LdvOutcome::Aligning | LdvOutcome::Late => 0,
     };
     if all_converged(st) {
         flags |= velocity_flags::CALIBRATED;

@@ -46,13 +46,62 @@ pub struct Args {
     /// Vertical NHC noise, m/s (as --nhc-sigma-lat).
     #[arg(long)]
     pub nhc_sigma_up: Option<f64>,
+    /// The sensors' data sheets (realistic model).
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
 }
 
-/// Navigator configuration from the arguments.
-pub fn config(a: &Args) -> NavigatorConfig {
+/// Data-sheet values (docs/services.md `[imu]`, `[ldv]`; defaults: the
+/// paper's class of sensors).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SpecArgs {
+    /// LDV averaging window, ms.
+    #[arg(long)]
+    pub ldv_window_ms: Option<f64>,
+    /// LDV latency from its window's end to its time stamp, ms.
+    #[arg(long)]
+    pub ldv_latency_ms: Option<f64>,
+    /// Gyro and accelerometer scale factor (1 sigma), ppm.
+    #[arg(long)]
+    pub imu_scale_ppm: Option<f64>,
+    /// Gyro and accelerometer non-orthogonality (1 sigma), arcsec.
+    #[arg(long)]
+    pub imu_nonorth_arcsec: Option<f64>,
+    /// Accelerometer bias instability, micro-g.
+    #[arg(long)]
+    pub accel_drift_ug: Option<f64>,
+    /// Gyro bias instability, deg/h.
+    #[arg(long)]
+    pub gyro_drift_deg_h: Option<f64>,
+}
+
+impl SpecArgs {
+    /// The data sheet: defaults with the given values.
+    pub fn spec(&self) -> nav_core::spec::SensorSpec {
+        let mut s = nav_core::spec::SensorSpec::default();
+        let set = |x: &mut f64, v: Option<f64>| {
+            if let Some(v) = v {
+                *x = v;
+            }
+        };
+        set(&mut s.ldv_window_ms, self.ldv_window_ms);
+        set(&mut s.ldv_latency_ms, self.ldv_latency_ms);
+        set(&mut s.gyro_scale_ppm, self.imu_scale_ppm);
+        set(&mut s.accel_scale_ppm, self.imu_scale_ppm);
+        set(&mut s.gyro_nonorth_arcsec, self.imu_nonorth_arcsec);
+        set(&mut s.accel_nonorth_arcsec, self.imu_nonorth_arcsec);
+        set(&mut s.accel_bias_drift_ug, self.accel_drift_ug);
+        set(&mut s.gyro_bias_drift_deg_h, self.gyro_drift_deg_h);
+        s
+    }
+}
+
+/// Navigator configuration from the arguments; a bad data-sheet value
+/// names its flag.
+pub fn config(a: &Args) -> Result<NavigatorConfig> {
     let mut ins = InsConfig::new(a.site.position());
     ins.static_s = a.site.static_s;
     ins.coarse_s = (a.site.static_s / 15.0).clamp(1.0, 60.0);
@@ -68,7 +117,11 @@ pub fn config(a: &Args) -> NavigatorConfig {
     if let Some(s) = a.nhc_sigma_up {
         ldv.nhc_sigma_up_mps = s;
     }
-    NavigatorConfig { ins, ldv }
+    a.spec
+        .spec()
+        .apply(&mut ldv)
+        .context("sensor data sheet (--ldv-*, --imu-*, --*-drift-*)")?;
+    Ok(NavigatorConfig { ins, ldv })
 }
 
 /// The calibration.json document (docs/formats.md section 6): with the
@@ -139,7 +192,7 @@ pub fn run(a: &Args) -> Result<()> {
     let ldv = nav_io::read_ldv_csv(&a.ldv)?;
     let t_read = t0.elapsed().as_secs_f64();
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    let cfg = config(a);
+    let cfg = config(a)?;
     let mut nav = Navigator::new(cfg).context("configuration")?;
     let hist_path = a.out.join("calibration_history.csv");
     let mut hist = std::io::BufWriter::new(

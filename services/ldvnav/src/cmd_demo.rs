@@ -191,6 +191,7 @@ pub fn run(a: &Args) -> Result<()> {
                 small_angle: false,
                 nhc_sigma_lat: None,
                 nhc_sigma_up: None,
+                spec: Default::default(),
                 out: a.out.join(format!("offline-{}", model.name())),
             };
             crate::cmd_calibrate::run(&off)?;

@@ -41,13 +41,44 @@ pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
             })
         })
         .collect();
+    let ck = &st.clock;
+    let imu: serde_json::Map<String, serde_json::Value> = IMU_STATE_NAMES
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            (
+                (*n).to_string(),
+                json!({"value": st.imu_scale.x[i], "sigma": st.imu_scale_sigma[i]}),
+            )
+        })
+        .collect();
     json!({
         "rows": rows,
         "model_mismatch": model_mismatch(st),
         "gated_fraction": gated_fraction(st),
+        "gate_lockouts": st.counters.lockouts,
+        "late_readings": st.counters.late,
         "unresolved": unresolved(st),
+        "time": {
+            "delay_s": ck.delay_s,
+            "delay_sigma_s": st.clock_sigma[0],
+            "clock_rate": ck.rate,
+            "clock_rate_sigma": st.clock_sigma[1],
+            "t_ref_s": ck.t_ref_s,
+        },
+        "imu": imu,
+        "dk_includes_forward_accel_scale": true,
     })
 }
+
+/// Names of the IMU states (`nav_core::idx::IMU_SF` order) in files.
+pub const IMU_STATE_NAMES: [&str; nav_core::idx::N_IMU_SF] = [
+    "gyro_z_scale",
+    "yaw_rate_into_gyro_x_rad",
+    "yaw_rate_into_gyro_y_rad",
+    "accel_x_scale",
+    "forward_force_into_accel_x_rad",
+];
 
 fn gated_fraction(st: &NavigatorState) -> f64 {
     let c = &st.counters;
@@ -96,6 +127,37 @@ pub fn print_diagnostics(st: &NavigatorState) {
             ""
         }
     );
+    if st.counters.lockouts > 0 {
+        println!(
+            "  GATE_LOCKOUT: {} times a 2 s block of readings was mostly rejected; recovered by reopening dk, the delay and the clock rate (L.20)",
+            st.counters.lockouts
+        );
+    }
+    let (ck, cs) = (&st.clock, &st.clock_sigma);
+    if cs[0] > 0.0 {
+        println!(
+            "  LDV delay on the IMU clock {:.2} +- {:.2} ms at t = {:.1} s; clock rate {:+.2} +- {:.2} ppm (L.17)",
+            ck.delay_s * 1e3,
+            cs[0] * 1e3,
+            ck.t_ref_s,
+            ck.rate * 1e6,
+            cs[1] * 1e6
+        );
+    }
+    if st.imu_scale_sigma[0] > 0.0 {
+        let v: Vec<String> = (0..nav_core::idx::N_IMU_SF)
+            .map(|i| {
+                format!(
+                    "{} {:+.1} +- {:.1} ppm",
+                    IMU_STATE_NAMES[i],
+                    st.imu_scale.x[i] * 1e6,
+                    st.imu_scale_sigma[i] * 1e6
+                )
+            })
+            .collect();
+        println!("  IMU (L.21): {}", v.join(", "));
+        println!("  dk's sigma includes the forward accelerometer's scale factor, which LDV-only aiding cannot tell from dk (L.23)");
+    }
     let names = crate::plots::CAL_NAMES;
     for i in (0..8).filter(|&i| !st.converged[i]) {
         println!("  {} unresolved: needs {}", names[i], needs(i));

@@ -148,37 +148,36 @@ impl Aided {
         let accel_lat_lp_mps2 = a.lat_lp.push(tau, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
         let [f0, f1, f2] = a.fwd_lp.push(tau, accel_fwd_raw, &PITCH_BASIS_S);
         let (accel_fwd_mps2, accel_fwd_lp_mps2) = (f0, [f1, f2]);
-        let mut m = measure_with(
-            &MeasInput {
-                c_nb,
-                v_n,
-                w_eb_b,
-                w_ie_n,
-                reading_mps: l.speed_mps,
-                accel_fwd_mps2,
-                accel_lat_lp_mps2,
-                accel_fwd_lp_mps2,
-            },
-            &a.filt.cal,
-            &meas,
-            &mis,
-        );
+        let inp = MeasInput {
+            c_nb,
+            v_n,
+            w_eb_b,
+            w_ie_n,
+            reading_mps: l.speed_mps,
+            accel_fwd_mps2,
+            accel_lat_lp_mps2,
+            accel_fwd_lp_mps2,
+        };
+        let mut m = measure_with(&inp, &a.filt.cal, &meas, &mis);
+        // (L.9a) The reading's noise must not enter the dk column or the
+        // weight: both would correlate with the residual (errors in
+        // variables: a bias of order noise^2 in dk, amplified along the
+        // weakly observed dk + forward accelerometer scale). Both are taken
+        // at the reading the SINS predicts, `y + sf r_fwd`; the residual
+        // stays the reading's. (The other columns' use of the reading,
+        // through the car states, was measured to matter less: taking the
+        // whole H at the prediction left the Monte-Carlo unchanged.)
+        let sf = 1.0 + a.filt.cal.dk;
+        let y = l.speed_mps;
+        let y_pred = y + sf * (m.c_nm.transpose() * m.z)[1];
+        if a.filt.cfg.beyond_paper() && y.abs() > 1e-3 {
+            let col = m.h.column(idx::DK) * (y_pred / y);
+            m.h.set_column(idx::DK, &col);
+        }
         if a.filt.cfg.timing.estimate {
             // (L.19) the delay and clock-rate columns.
             let w_dot_m = mis[3] * win.w_dot_b;
             set_time_columns(&mut m, &acc_n, &w_dot_m, l.t_s - a.filt.clock.t_ref_s);
-        }
-        // (L.9a) The reading's noise must not enter the Jacobian or the
-        // weight: both would correlate with the residual (errors in
-        // variables, a bias of order noise^2 in dk, amplified along the
-        // weakly observed dk + forward accelerometer scale). Both use the
-        // reading the SINS predicts: `y + sf r_fwd`.
-        let sf = 1.0 + a.filt.cal.dk;
-        let y = l.speed_mps;
-        let y_pred = y + sf * (m.c_nm.transpose() * m.z)[1];
-        if y.abs() > 1e-3 {
-            let col = m.h.column(idx::DK) * (y_pred / y);
-            m.h.set_column(idx::DK, &col);
         }
         let sig_fwd = (frac * y_pred.abs() + floor) / sf;
         a.velocity = CompensatedVelocity {

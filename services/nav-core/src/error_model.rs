@@ -54,11 +54,11 @@ impl ImuNoise {
 }
 
 /// Bias drift of the paper's class of IMU (data sheet, 1 sigma): gyro
-/// 0.01 deg/h, accelerometer 20 ug, correlation time 300 s.
+/// 0.01 deg/h, accelerometer 20 ug, correlation time 1000 s.
 pub const NAV_GRADE_DRIFT: (f64, f64, f64) = (
     0.01 * std::f64::consts::PI / 180.0 / 3600.0,
     20e-6 * earth::G0,
-    300.0,
+    1000.0,
 );
 
 /// The partial derivatives the F blocks are built from, eq. (F.2)-(F.6).

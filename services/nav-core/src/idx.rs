@@ -73,17 +73,17 @@ pub const CLOCK_RATE: usize = 34;
 /// The time states.
 pub const TIME: Range<usize> = 33..35;
 /// IMU states, eq. (L.21)-(L.22): vertical gyro scale factor, yaw rate into
-/// the right and forward gyros, right and forward accelerometer scale
-/// factors, forward specific force into the right accelerometer
+/// the right and forward gyros, right accelerometer scale factor, forward
+/// specific force into the right accelerometer
 /// ([`crate::imu_scale::ImuScale`] order).
-pub const IMU_SF: Range<usize> = 35..41;
+pub const IMU_SF: Range<usize> = 35..40;
 /// Number of IMU states.
-pub const N_IMU_SF: usize = 6;
+pub const N_IMU_SF: usize = 5;
 /// Total number of states of the calibration filter: the paper's 23 plus the
 /// ten car states, the two time states and the six IMU states (an option
 /// that is off keeps zero variance and no H entries, so the filter is then
 /// the paper's 23-state one).
-pub const N: usize = 41;
+pub const N: usize = 40;
 /// The car states (slip, pitch compliance, slip mid, roll axis, pitch
 /// centre, pitch mid, slip slow, pitch slow, roll gain, roll axis right),
 /// [`crate::calib::LdvCalibration::car_array`] order.

@@ -11,9 +11,12 @@
 //! up by the biases.
 //!
 //! They are filter states ([`crate::idx::IMU_SF`]), random constants with
-//! the data sheet's sigma as prior. The forward accelerometer's scale factor
-//! cannot be told from the LDV's with LDV-only aiding (both scale the
-//! forward speed); carrying it as a state makes dk's sigma include it.
+//! the data sheet's sigma as prior, except one: the forward accelerometer's
+//! scale factor cannot be told from the LDV's with LDV-only aiding (both
+//! scale the forward speed, (L.23)). As a state it only let the car's misfit
+//! push dk along the unobserved direction (measured: dk's mean err/sigma
+//! +0.8 on realistic cars); it is a consider parameter instead, its
+//! variance added to dk's in what is reported ([`ImuSpec::dk_consider_var`]).
 use crate::idx;
 use crate::types::{ImuIncrement, Mat3};
 use nalgebra::SMatrix;
@@ -56,9 +59,18 @@ impl ImuSpec {
             self.gyro_nonorth_sigma_rad,
             self.gyro_nonorth_sigma_rad,
             self.accel_scale_sigma,
-            self.accel_scale_sigma,
             self.accel_nonorth_sigma_rad,
         ]
+    }
+
+    /// Variance the forward accelerometer's scale factor adds to dk's
+    /// (consider parameter, (L.23)); 0 when not modelled.
+    pub fn dk_consider_var(&self) -> f64 {
+        if self.estimate {
+            self.accel_scale_sigma * self.accel_scale_sigma
+        } else {
+            0.0
+        }
     }
 
     /// Check the fields; the name of the first bad one.
@@ -104,22 +116,21 @@ impl Default for ImuSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ImuScale {
     /// As an array in [`idx::IMU_SF`] order: gyro z scale, yaw rate into
-    /// gyro x, into gyro y; accelerometer x scale, y scale, forward (y)
-    /// specific force into x.
+    /// gyro x, into gyro y; accelerometer x scale, forward (y) specific
+    /// force into x.
     pub x: [f64; idx::N_IMU_SF],
 }
 
 impl ImuScale {
     /// Take the estimated errors out of an increment, eq. (L.21).
     pub fn correct(&self, inc: &ImuIncrement) -> ImuIncrement {
-        let [gz, gxz, gyz, ax, ay, axy] = self.x;
+        let [gz, gxz, gyz, ax, axy] = self.x;
         let (th, dv) = (inc.d_theta_b, inc.d_v_b);
         let mut out = *inc;
         out.d_theta_b[0] -= gxz * th[2];
         out.d_theta_b[1] -= gyz * th[2];
         out.d_theta_b[2] -= gz * th[2];
         out.d_v_b[0] -= ax * dv[0] + axy * dv[1];
-        out.d_v_b[1] -= ay * dv[1];
         out
     }
 
@@ -136,8 +147,7 @@ impl ImuScale {
         col(&mut b, 1, 0, -c_nb.column(0) * th[2]);
         col(&mut b, 2, 0, -c_nb.column(1) * th[2]);
         col(&mut b, 3, 3, c_nb.column(0) * dv[0]);
-        col(&mut b, 4, 3, c_nb.column(1) * dv[1]);
-        col(&mut b, 5, 3, c_nb.column(0) * dv[1]);
+        col(&mut b, 4, 3, c_nb.column(0) * dv[1]);
         b
     }
 }

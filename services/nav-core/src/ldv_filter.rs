@@ -279,6 +279,11 @@ impl LdvFilter {
         if let Some(c) = &cfg.prior_cov {
             p.fixed_view_mut::<{ idx::N_CAL }, { idx::N_CAL }>(idx::CAL.start, idx::CAL.start)
                 .copy_from(c);
+            // A saved covariance is as reported ([`LdvFilter::cov8`]): dk's
+            // includes the considered forward accelerometer scale (L.23),
+            // which the state itself does not carry.
+            let v = &mut p[(idx::DK, idx::DK)];
+            *v = (*v - cfg.imu.dk_consider_var()).max(1e-14);
         }
         Self {
             kf: Kf::new(p),
@@ -514,12 +519,17 @@ impl LdvFilter {
         &self.kf.p
     }
 
-    /// Covariance of the 8 calibration states.
+    /// Covariance of the 8 calibration states, with the forward
+    /// accelerometer's scale factor considered in dk's (L.23).
     pub fn cov8(&self) -> Cov8 {
-        self.kf
+        let mut c = self
+            .kf
             .p
             .fixed_view::<8, 8>(at(idx::CAL), at(idx::CAL))
-            .into_owned()
+            .into_owned();
+        let k = idx::DK - idx::CAL.start;
+        c[(k, k)] += self.cfg.imu.dk_consider_var();
+        c
     }
 
     /// 1-sigma of the 8 calibration states.

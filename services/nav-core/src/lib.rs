@@ -59,6 +59,7 @@ pub mod propagate;
 pub mod rotation;
 pub mod row_noise;
 pub mod small_rotation;
+pub mod spec;
 pub mod stationary;
 pub mod types;
 

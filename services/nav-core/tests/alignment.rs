@@ -179,3 +179,69 @@ fn queued_ldv_samples_are_used_in_time_order() {
     assert!((st.velocity.t_s - (t + 0.0073)).abs() < 1e-9);
     assert_eq!(st.counters.late, 0);
 }
+
+/// Issue 15 item 3: the alignment rides out an idling engine and people
+/// boarding. With vibration (T.17) and sways (T.18) on, the heading error
+/// stays within 1.2x what the east gyro's bias alone gives,
+/// `eps_E / (w_ie cos L)`, plus 3 sigma of the angle random walk over the
+/// fine alignment; roll and pitch within 2 x nabla/g as without them.
+#[test]
+fn alignment_rides_out_vibration_and_sways() {
+    use nav_sim::{Effects, SensorRealism};
+    let nab = 5e-5 * earth::G0;
+    let lat = 28.2f64.to_radians();
+    let arw = 0.002f64.to_radians() / 60.0;
+    for (seed, yaw0) in [(11u64, 30.0), (12, -120.0), (13, 175.0), (14, 80.0)] {
+        let mut cfg = SimConfig::paper(seed);
+        cfg.realism = SensorRealism::draw(
+            seed,
+            Effects {
+                vibration: true,
+                sways: true,
+                ..Effects::NONE
+            },
+            900.0,
+        );
+        let rec = simulate(
+            &ProfileBuilder::new(f64::to_radians(yaw0))
+                .stand(900.0)
+                .build(),
+            &cfg,
+        );
+        let icfg = InsConfig::new(rec.config.start);
+        let fine_s = icfg.static_s - icfg.coarse_s;
+        let mut ins = Ins::new(icfg).unwrap();
+        for inc in &rec.imu {
+            ins.push_imu(inc).unwrap();
+        }
+        let st = ins.state();
+        let tr = rec.truth.last().unwrap();
+        let te = euler_from_c_nb(&tr.c_nb);
+        let (dr, dp, dy) = (
+            st.euler.roll - te.roll,
+            st.euler.pitch - te.pitch,
+            wrap_pi(st.euler.yaw - te.yaw),
+        );
+        let eps_e = (tr.c_nb * rec.config.imu.gyro_bias_b)[0];
+        let w_cos = earth::W_IE * lat.cos();
+        let theory = eps_e.abs() / w_cos;
+        let noise = 3.0 * arw / (w_cos * fine_s.sqrt());
+        println!(
+            "seed {seed}: roll {:+.2}\" pitch {:+.2}\" heading {:+.4} deg; bias alone {:.4} deg, ARW 3 sigma {:.4} deg",
+            dr.to_degrees() * 3600.0,
+            dp.to_degrees() * 3600.0,
+            dy.to_degrees(),
+            theory.to_degrees(),
+            noise.to_degrees()
+        );
+        assert!(dr.abs() < 2.0 * nab / earth::G0, "roll error {dr} rad");
+        assert!(dp.abs() < 2.0 * nab / earth::G0, "pitch error {dp} rad");
+        assert!(
+            dy.abs() <= 1.2 * theory + noise,
+            "heading error {:.4} deg beyond 1.2 x {:.4} + {:.4}",
+            dy.to_degrees(),
+            theory.to_degrees(),
+            noise.to_degrees()
+        );
+    }
+}

@@ -10,9 +10,18 @@ fn run(profile: &nav_sim::profile::Profile) -> (f64, f64, f64) {
 }
 
 fn run_car(profile: &nav_sim::profile::Profile, car: VehicleDynamics) -> (f64, f64, f64) {
+    run_with(profile, car, nav_sim::SensorRealism::default())
+}
+
+fn run_with(
+    profile: &nav_sim::profile::Profile,
+    car: VehicleDynamics,
+    realism: nav_sim::SensorRealism,
+) -> (f64, f64, f64) {
     let mut cfg = SimConfig::paper(7);
     cfg.imu = ImuErrors::none();
     cfg.dynamics = car;
+    cfg.realism = realism;
     let rec = simulate(profile, &cfg);
     let t0 = &rec.truth[0];
     let mut sd = Strapdown::new(NavState {
@@ -30,7 +39,11 @@ fn run_car(profile: &nav_sim::profile::Profile, car: VehicleDynamics) -> (f64, f
     let tr = rec.truth.last().unwrap();
     let s = sd.state();
     let end_h = earth::horizontal_distance(&tr.pos_b, &s.pos);
-    let att = nav_core::rotation::mat_to_rotvec(&(s.c_nb() * tr.c_nb.transpose())).norm();
+    // Against the IMU case's attitude (the body's turned by the case's own
+    // small rotation, (T.17)).
+    let (th, _) = cfg.realism.pose(tr.t_s, tr.speed_mps);
+    let c_nc = tr.c_nb * nav_core::rotation::rotvec_to_mat(&th);
+    let att = nav_core::rotation::mat_to_rotvec(&(s.c_nb() * c_nc.transpose())).norm();
     println!(
         "free inertial, {:.0} s, {:.0} m travelled: horizontal error end {:.4} m, max {:.4} m; vertical {:.4} m; velocity {:.2e} m/s; attitude {:.2e} rad",
         rec.imu.len() as f64 / 200.0,
@@ -69,5 +82,38 @@ fn free_inertial_town_drive_realistic_car_error_free() {
             "horizontal error {end_h} / {max_h} m"
         );
         assert!(att < 1e-7, "attitude error {att} rad");
+    }
+}
+
+/// Issue 15 item 6: what the 200 Hz two-sample coning and sculling leave
+/// under vibration (T.17): engine idle and road vibration of the IMU case on
+/// an otherwise error-free IMU, realistic car, town drive. The case's own
+/// oscillation (micro-radians, sub-millimetre) is in the comparison with the
+/// body's truth; the rest is the algorithm's rectification. Figures in
+/// docs/earth-and-mechanisation.md.
+#[test]
+fn free_inertial_under_vibration() {
+    use nav_sim::{Effects, SensorRealism};
+    for seed in [1, 2] {
+        let prof = drives::town_drive(seed, 60.0, 600.0, 0.0);
+        let vib = SensorRealism::draw(
+            seed,
+            Effects {
+                vibration: true,
+                ..Effects::NONE
+            },
+            60.0,
+        );
+        let (end_v, max_v, att_v) = run_with(&prof, VehicleDynamics::realistic(seed), vib);
+        let (end_c, _, att_c) = run_car(&prof, VehicleDynamics::realistic(seed));
+        println!(
+            "seed {seed}: vibration end {end_v:.4} m (max {max_v:.4}) att {att_v:.2e} rad; without end {end_c:.4} m att {att_c:.2e} rad"
+        );
+        // Measured: 1.2-1.7 mm more than without vibration over 634 s.
+        assert!(
+            end_v < 0.02 && max_v < 0.02,
+            "horizontal error {end_v} / {max_v} m"
+        );
+        assert!(att_v < 1e-7, "attitude error {att_v} rad");
     }
 }

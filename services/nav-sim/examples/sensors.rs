@@ -29,11 +29,26 @@ fn main() {
         LdvFilterConfig::default()
     };
     // Switches of the model, for probing.
+    if a.iter().any(|s| s == "win20") {
+        model.timing.ins_window_s = 0.02;
+    }
     if a.iter().any(|s| s == "nowin") {
         model.timing.ins_window_s = 0.0;
     }
     if a.iter().any(|s| s == "notime") {
         model.timing.estimate = false;
+    }
+    if let Some(v) = a.iter().find_map(|s| s.strip_prefix("drift=")) {
+        // drift=gyro_deg_h,accel_ug,tau_s
+        let x: Vec<f64> = v.split(',').map(|t| t.parse().unwrap()).collect();
+        model.noise = nav_core::error_model::ImuNoise::navigation_grade().with_bias_drift(
+            x[0].to_radians() / 3600.0,
+            x[1] * 1e-6 * nav_core::earth::G0,
+            x[2],
+        );
+    }
+    if a.iter().any(|s| s == "nodrift") {
+        model.noise = nav_core::error_model::ImuNoise::navigation_grade();
     }
     if a.iter().any(|s| s == "noimu") {
         model.imu = nav_core::imu_scale::ImuSpec::off();
@@ -123,7 +138,7 @@ fn main() {
         ];
         let est = r.state.imu_scale.x;
         let sig = r.state.imu_scale_sigma;
-        let imu: Vec<String> = (0..6)
+        let imu: Vec<String> = (0..5)
             .map(|i| {
                 format!(
                     "{:+.1}/{:+.1}({:.1})",

@@ -77,6 +77,9 @@ pub struct RunResult {
     pub time_err: [f64; 2],
     /// Their 1 sigma (0 when not estimated).
     pub time_sigma: [f64; 2],
+    /// True scale-factor error of the forward accelerometer (what dk
+    /// cannot be told from, (L.23)).
+    pub fwd_accel_scale: f64,
     /// The final navigator state.
     pub state: NavigatorState,
     /// Drive length, m.
@@ -248,6 +251,7 @@ pub fn judge_state(
         zupts: st.counters.zupts,
         time_err,
         time_sigma: st.clock_sigma,
+        fwd_accel_scale: cfg.realism.accel_matrix[(1, 1)] - 1.0,
         state: st,
         distance_m,
     }
@@ -272,13 +276,30 @@ pub struct Verdict {
 /// (`scale` 2 for realistic cars, 1 for ideal), every quantity inside 4
 /// sigma, at most 1 % of pairs outside 3 sigma, no converged flag on an error
 /// over 4 sigma, mean (err/sigma)^2 in [0.5, 1.5] where `z2_rule`.
-#[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
 pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
+    verdict_with(runs, z2_rule, |r| {
+        if r.car == Car::Realistic {
+            2.0
+        } else {
+            1.0
+        }
+    })
+}
+
+/// [`verdict`] with the bound scale of each run from `scale_of`; dk's bound
+/// widened by the run's true forward-accelerometer scale factor, which no
+/// LDV-only filter can tell from dk (L.23).
+#[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
+pub fn verdict_with(
+    runs: &[RunResult],
+    z2_rule: bool,
+    scale_of: impl Fn(&RunResult) -> f64,
+) -> Verdict {
     let mut v = Verdict::default();
     let n = runs.len() as f64;
     let mut pairs = 0;
     for r in runs {
-        let scale = if r.car == Car::Realistic { 2.0 } else { 1.0 };
+        let scale = scale_of(r);
         for i in 0..9 {
             let z = r.err[i] / r.sigma[i];
             v.mean_z2[i] += z * z / n;
@@ -300,7 +321,8 @@ pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
                     r.seed, r.car, NAMES[i]
                 ));
             }
-            if STRONG.contains(&i) && r.err[i].abs() > scale * tight_bound(i) {
+            let extra = if i == 2 { r.fwd_accel_scale.abs() } else { 0.0 };
+            if STRONG.contains(&i) && r.err[i].abs() > scale * tight_bound(i) + extra {
                 v.bad.push(format!(
                     "seed {} {:?}: {} error {:.3e} beyond {scale} x bound {:.1e}",
                     r.seed,

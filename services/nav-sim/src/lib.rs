@@ -223,7 +223,7 @@ pub fn simulate(profile: &Profile, cfg: &SimConfig) -> Recording {
     // force, or with the case's own motion (T.17)-(T.18).
     let sensed = |t: f64, nd: &truth::Node| -> (Vec3, Vec3) {
         if real.case_moves() {
-            let speed = truth::body(&motion, t).speed_mps;
+            let speed = |t: f64| truth::body(&motion, t).speed_mps;
             real.case_outputs(t, speed, &nd.w_ib_b, &nd.f_b)
         } else {
             (nd.w_ib_b, nd.f_b)

@@ -254,22 +254,25 @@ impl SensorRealism {
             || self.sways.iter().any(Option::is_some)
     }
 
-    /// Small rotation `theta` of the case against the body, its rate, and
-    /// the case's acceleration against the body (b axes), at `t` and car
-    /// speed `speed_mps` (T.17)-(T.18).
-    fn case_motion(&self, t: f64, speed_mps: f64) -> (Vec3, Vec3, Vec3) {
-        let (mut th, mut th_dot, mut acc) = (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+    /// Pose of the case against the body at `t`: small rotation `theta` and
+    /// displacement `d` (b axes), with the car's speed `speed_mps` setting
+    /// the road tones' amplitude (T.17)-(T.18). Defined as displacements so
+    /// that the rate and acceleration the case senses are exactly their
+    /// derivatives (also while the amplitude changes with speed, and from
+    /// rest: the idle tone fades in over its first 2 s).
+    pub fn pose(&self, t: f64, speed_mps: f64) -> (Vec3, Vec3) {
+        let (mut th, mut d) = (Vec3::zeros(), Vec3::zeros());
         let mut add = |tn: &Tone, scale: f64| {
             let om = 2.0 * PI * tn.freq_hz;
             for j in 0..3 {
                 let (pa, pg) = (tn.phase[0][j], tn.phase[1][j]);
-                acc[j] += scale * tn.accel_mps2[j] * (om * t + pa).sin();
-                th_dot[j] += scale * tn.rate_rps[j] * (om * t + pg).sin();
+                d[j] -= scale * tn.accel_mps2[j] / (om * om) * (om * t + pa).sin();
                 th[j] -= scale * tn.rate_rps[j] / om * (om * t + pg).cos();
             }
         };
         if let Some(tn) = &self.idle {
-            add(tn, 1.0);
+            let u = (t / 2.0).clamp(0.0, 1.0);
+            add(tn, u * u * (3.0 - 2.0 * u));
         }
         let road = (speed_mps.abs() / 20.0).min(1.5);
         if road > 0.0 {
@@ -279,39 +282,39 @@ impl SensorRealism {
         }
         for w in self.sways.iter().flatten() {
             let u = (t - w.t0_s) / w.len_s;
-            if !(0.0..=1.0).contains(&u) {
-                continue;
+            if (0.0..=1.0).contains(&u) {
+                // Roll about the forward axis (y), the IMU above the axis
+                // moving sideways by depth x roll.
+                let roll = w.roll_rad
+                    * (PI * u).sin().powi(2)
+                    * (2.0 * PI * w.freq_hz * (t - w.t0_s)).sin();
+                th[1] += roll;
+                d[0] += w.axis_depth_m * roll;
             }
-            // roll = A sin^2(pi u) sin(Om (t - t0)), with its derivatives.
-            let (om, k) = (2.0 * PI * w.freq_hz, PI / w.len_s);
-            let tt = t - w.t0_s;
-            let (e, e1, e2) = (
-                (PI * u).sin().powi(2),
-                k * (2.0 * PI * u).sin(),
-                2.0 * k * k * (2.0 * PI * u).cos(),
-            );
-            let (b, b1, b2) = (
-                (om * tt).sin(),
-                om * (om * tt).cos(),
-                -om * om * (om * tt).sin(),
-            );
-            let a = w.roll_rad;
-            // Roll is about the forward axis (y); the IMU, above the axis,
-            // moves sideways by depth x roll.
-            th[1] += a * e * b;
-            th_dot[1] += a * (e1 * b + e * b1);
-            acc[0] += w.axis_depth_m * a * (e2 * b + 2.0 * e1 * b1 + e * b2);
         }
-        (th, th_dot, acc)
+        (th, d)
     }
 
-    /// The case's rate and specific force from the body's (b axes), at `t`
-    /// and speed `speed_mps`: `w_c = C^T w_b + theta' - theta x theta' / 2`,
-    /// `f_c = C^T (f_b + a)`, `C = exp([theta x])` (T.17).
-    pub fn case_outputs(&self, t: f64, speed_mps: f64, w_b: &Vec3, f_b: &Vec3) -> (Vec3, Vec3) {
-        let (th, th_dot, acc) = self.case_motion(t, speed_mps);
-        let c_bc = nav_core::rotation::rotvec_to_mat(&th);
-        let w = c_bc.transpose() * w_b + th_dot - 0.5 * skew(&th) * th_dot;
+    /// The case's rate and specific force from the body's (b axes), at `t`,
+    /// with `speed_at(t)` the car's speed: `w_c = C^T w_b + theta' -
+    /// theta x theta' / 2`, `f_c = C^T (f_b + d'')`, `C = exp([theta x])`
+    /// (T.17); `theta'` and `d''` by central differences over 0.1 ms (their
+    /// error is a relative 1e-4 of the oscillation's amplitude, not a drift).
+    pub fn case_outputs(
+        &self,
+        t: f64,
+        speed_at: impl Fn(f64) -> f64,
+        w_b: &Vec3,
+        f_b: &Vec3,
+    ) -> (Vec3, Vec3) {
+        const H: f64 = 1e-4;
+        let (th0, d0) = self.pose(t, speed_at(t));
+        let (thp, dp) = self.pose(t + H, speed_at(t + H));
+        let (thm, dm) = self.pose(t - H, speed_at(t - H));
+        let th_dot = (thp - thm) / (2.0 * H);
+        let acc = (dp - 2.0 * d0 + dm) / (H * H);
+        let c_bc = nav_core::rotation::rotvec_to_mat(&th0);
+        let w = c_bc.transpose() * w_b + th_dot - 0.5 * skew(&th0) * th_dot;
         (w, c_bc.transpose() * (f_b + acc))
     }
 }

@@ -70,6 +70,9 @@ impl Fusion {
         {
             a |= alarms::MODEL_MISMATCH;
         }
+        if self.nav.as_ref().is_some_and(|n| n.state().gate.locked_out) {
+            a |= alarms::GATE_LOCKOUT;
+        }
         a
     }
 
@@ -98,6 +101,7 @@ pub(super) fn add_counters(a: &LdvCounters, b: &LdvCounters) -> LdvCounters {
         rejected: a.rejected + b.rejected,
         slow: a.slow + b.slow,
         zupts: a.zupts + b.zupts,
+        lockouts: a.lockouts + b.lockouts,
         late: a.late + b.late,
         invalid: a.invalid + b.invalid,
     }

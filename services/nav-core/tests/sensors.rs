@@ -1,0 +1,124 @@
+//! The Monte-Carlo tier over real sensors and clocks (issue 15,
+//! docs/ldv-filter.md "Real sensors and clocks"): each effect alone on the
+//! ideal car (engine and road vibration of the IMU case, sways while
+//! aligning, IMU scale factors and non-orthogonality, Gauss-Markov bias
+//! drift, LDV window and latency, IMU crystal with counter stamps), and all
+//! of them together on ideal and on realistic cars; every parameter drawn
+//! per seed from its range, seeds fixed. Rules: dk, phi_x, phi_z, l_bg_y and
+//! l_mg_x - l_bg_x inside 2x the tight bounds (dk's widened by the run's
+//! true forward-accelerometer scale factor, which LDV-only aiding cannot
+//! tell from dk, (L.23)); every quantity, the delay and the clock rate
+//! inside 4 sigma; at most 1 % of pairs outside 3 sigma; no converged flag
+//! on an error beyond 4 sigma; under 2 % of readings gated on every run; no
+//! gate lock-out; ZUPTs at the stops with the engine idling. phi_x on
+//! realistic cars is the vehicle tier's open gap, guarded at its level.
+use nav_core::ldv_filter::LdvFilterConfig;
+use nav_sim::family::{self, Car, RunLength, RunResult};
+use nav_sim::Effects;
+
+fn runs(jobs: Vec<(u64, Car, Effects)>) -> Vec<(RunResult, Effects)> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let out = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&(seed, car, on)) = jobs.get(i) else {
+                    break;
+                };
+                let r =
+                    family::run_sensors(seed, car, on, LdvFilterConfig::default(), RunLength::TIER);
+                out.lock().unwrap().push((r, on));
+            });
+        }
+    });
+    let mut v = out.into_inner().unwrap();
+    v.sort_by_key(|(r, _)| r.seed);
+    v
+}
+
+fn alone(i: u64) -> Effects {
+    let mut e = Effects::NONE;
+    match i {
+        0 => e.vibration = true,
+        1 => e.sways = true,
+        2 => e.imu_errors = true,
+        3 => e.drift = true,
+        4 => e.ldv_timing = true,
+        _ => e.clock = true,
+    }
+    e
+}
+
+#[test]
+fn real_sensors_each_alone_and_all_together() {
+    let jobs: Vec<(u64, Car, Effects)> = (0..18)
+        .map(|i| (3100 + i, Car::Ideal, alone(i / 3)))
+        .chain((0..6).map(|i| (3200 + i, Car::Ideal, Effects::ALL)))
+        .chain((0..6).map(|i| (3300 + i, Car::Realistic, Effects::ALL)))
+        .collect();
+    let all = runs(jobs);
+    for (r, on) in &all {
+        let z: Vec<String> = (0..9)
+            .map(|k| format!("{:+.1}", r.err[k] / r.sigma[k]))
+            .collect();
+        println!(
+            "seed {} {:?} {on:?}: {} updates, {} gated, {} zupts, {} lockouts | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.2} mm | delay {:+.3} ms ({:+.1}) rate {:+.2} ppm ({:+.1}) | z {}",
+            r.seed, r.car, r.updates, r.gated, r.zupts, r.state.counters.lockouts, r.err[2],
+            r.err[0].to_degrees(), r.err[1].to_degrees(), r.err[4] * 1e3,
+            r.time_err[0] * 1e3, r.time_err[0] / r.time_sigma[0],
+            r.time_err[1] * 1e6, r.time_err[1] / r.time_sigma[1], z.join(" ")
+        );
+    }
+    let results: Vec<RunResult> = all.iter().map(|(r, _)| r.clone()).collect();
+    println!("{}", family::table(&results));
+    let v = family::verdict_with(&results, false, |_| 2.0);
+    // phi_x on realistic cars: the vehicle tier's open gap (issue 14).
+    const PHI_X: usize = 0;
+    let gap = |b: &String| {
+        b.contains("Realistic")
+            && (b.contains(": phi_x error at") || b.contains(": phi_x converged"))
+    };
+    let mut bad: Vec<String> = v
+        .bad
+        .iter()
+        .filter(|b| !gap(b) && !b.contains("pairs outside 3 sigma"))
+        .cloned()
+        .collect();
+    let outside = results
+        .iter()
+        .flat_map(|r| {
+            let from = usize::from(r.car == Car::Realistic);
+            (from..9).map(move |i| (r.err[i] / r.sigma[i]).abs())
+        })
+        .filter(|z| *z > 3.0)
+        .count();
+    let pairs = results
+        .iter()
+        .map(|r| 9 - usize::from(r.car == Car::Realistic))
+        .sum::<usize>();
+    if outside as f64 > 0.01 * pairs as f64 {
+        bad.push(format!(
+            "{outside} of {pairs} pairs outside 3 sigma (> 1 %)"
+        ));
+    }
+    for (r, on) in &all {
+        if r.state.counters.lockouts > 0 {
+            bad.push(format!(
+                "seed {}: {} gate lock-outs",
+                r.seed, r.state.counters.lockouts
+            ));
+        }
+        if on.vibration && r.zupts == 0 {
+            bad.push(format!("seed {}: no ZUPT with the engine idling", r.seed));
+        }
+        if r.car == Car::Realistic && (r.err[PHI_X] / r.sigma[PHI_X]).abs() > 10.0 {
+            bad.push(format!(
+                "seed {}: KNOWN GAP got worse: phi_x at {:+.1} sigma (guard 10)",
+                r.seed,
+                r.err[PHI_X] / r.sigma[PHI_X]
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
