@@ -81,6 +81,9 @@ pub struct Fusion {
     last_cal_us: Option<i64>,
     last_cal_values: [f64; 8],
     nis_sum: f64,
+    /// LDV inputs the navigator queued (its window not yet covered by IMU
+    /// epochs), for the velocity message once it uses them.
+    pending_ldv: [Option<LdvIn>; PENDING_LDV],
     nis_n: u64,
     /// Counters.
     pub counters: EngineCounters,
@@ -137,6 +140,7 @@ impl Fusion {
             last_cal_us: None,
             last_cal_values: [f64::NAN; 8],
             nis_sum: 0.0,
+            pending_ldv: [None; PENDING_LDV],
             nis_n: 0,
             counters: EngineCounters::default(),
             carried: LdvCounters::default(),
@@ -250,6 +254,7 @@ impl Fusion {
             }
         }
         self.nav = None;
+        self.pending_ldv = [None; PENDING_LDV];
         self.det = StationaryDetector::new(StationaryConfig {
             speed_max: REST_SPEED_MPS,
             ..StationaryConfig::default()
@@ -298,6 +303,8 @@ impl Fusion {
             self.counters.invalid += 1;
             return;
         }
+        self.emit_processed();
+        let Some(nav) = self.nav.as_mut() else { return };
         self.epochs += 1;
         if self
             .epochs
@@ -337,21 +344,65 @@ impl Fusion {
             Ok(o) => o,
             Err(_) => return, // counted by the navigator (late / invalid)
         };
-        if matches!(outcome, LdvOutcome::Queued | LdvOutcome::Aligning) {
+        if outcome == LdvOutcome::Queued {
+            // Oldest gives way if the navigator holds more than we track.
+            let slot = (0..PENDING_LDV)
+                .find(|&i| self.pending_ldv[i].is_none())
+                .unwrap_or_else(|| {
+                    (0..PENDING_LDV)
+                        .min_by_key(|&i| self.pending_ldv[i].map_or(i64::MAX, |p| p.t_us))
+                        .unwrap_or(0)
+                });
+            self.pending_ldv[slot] = Some(*x);
             return;
         }
+        if outcome == LdvOutcome::Aligning {
+            return;
+        }
+        let st = nav.state();
+        self.emit_velocity(st, outcome, x);
+    }
+
+    /// The velocity message of LDV input `x` used with `outcome`, then a
+    /// calibration message if one is due.
+    fn emit_velocity(&mut self, st: NavigatorState, outcome: LdvOutcome, x: &LdvIn) {
         if let LdvOutcome::Updated { nis } = outcome {
             self.nis_sum += nis;
             self.nis_n += 1;
         }
-        let st = nav.state();
+        let Some(nav) = self.nav.as_mut() else { return };
         let Some(p) = nav.covariance() else { return };
         let t_nav = x.t_us.max(0) as u64;
-        let mut v = msgs::velocity_msg(&st, p, outcome, speed, t_nav);
+        let mut v = msgs::velocity_msg(&st, p, outcome, x.s.speed_mps, t_nav);
         v.source_seq = x.s.seq;
         v.source_t_ns = x.s.t_ns;
         self.emit(Out::Velocity(v));
         self.maybe_calibration(&st, x.t_us);
+    }
+
+    /// Velocity messages of the queued LDV inputs the last IMU epoch used.
+    fn emit_processed(&mut self) {
+        loop {
+            let Some(nav) = self.nav.as_mut() else { return };
+            let Some(done) = nav.take_processed() else {
+                return;
+            };
+            let t_us = (done.sample.t_s * 1e6).round() as i64;
+            let Some(i) =
+                (0..PENDING_LDV).find(|&i| self.pending_ldv[i].is_some_and(|p| p.t_us == t_us))
+            else {
+                continue;
+            };
+            let Some(x) = self.pending_ldv[i].take() else {
+                continue;
+            };
+            if matches!(done.outcome, LdvOutcome::Late) {
+                continue;
+            }
+            let mut st = nav.state();
+            st.velocity = done.velocity;
+            self.emit_velocity(st, done.outcome, &x);
+        }
     }
 
     fn maybe_calibration(&mut self, st: &NavigatorState, t_us: i64) {
@@ -392,6 +443,9 @@ impl Fusion {
         self.out.pop_front()
     }
 }
+
+/// LDV inputs tracked while the navigator queues them (its queue's size).
+const PENDING_LDV: usize = 32;
 
 /// Consecutive samples behind the released time that mean a clock reset:
 /// 0.1 s of either stream.

@@ -110,7 +110,13 @@ fn outages_gaps_and_bad_samples() {
         n.len()
     );
     assert!(n.last().unwrap().flags & nav_flags::INERTIAL_ONLY != 0);
-    assert!(feed.out.iter().all(|o| !matches!(o, Out::Velocity(_))));
+    // No velocity from the outage: only readings from before it that the
+    // navigator still held (their window needs 20 ms of IMU after them).
+    let outage_us = n[0].t_nav_us;
+    assert!(feed.out.iter().all(|o| match o {
+        Out::Velocity(v) => v.t_nav_us <= outage_us,
+        _ => true,
+    }));
     // Back: aided again.
     feed.out.clear();
     for k in k_nav + 404..k_nav + 600 {

@@ -214,6 +214,11 @@ impl Aided {
                 nz.variance(2, nhc_up * nhc_up),
             ];
             let r = m.c_nm * Mat3::from_diagonal(&Vec3::from(var_m)) * m.c_nm.transpose();
+            // (L.20) the forward residual relative to the reading, for the
+            // lock-out watch's recovery.
+            a.filt
+                .gate
+                .note_residual(((m.c_nm.transpose() * m.z)[1] / y).abs());
             let (dx, out, s) = a.filt.update(&m.z, &m.h, &r);
             if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
                 a.last_nis = nis;

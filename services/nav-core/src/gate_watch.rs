@@ -7,7 +7,9 @@
 //! when a block rejects more than [`LOCKOUT_FRACTION`].
 //!
 //! What it does then is the filter's ([`crate::ldv_filter::LdvFilter`]):
-//! it gives the states that a cascade corrupts their prior variance back.
+//! it gives the states that a cascade corrupts their prior variance back,
+//! dk at least what the block's forward residuals ask for (a prior can be
+//! the wrong thing to go back to: a bad saved calibration).
 
 /// Update attempts per block: 2 s of readings at 100 Hz.
 pub const BLOCK: u32 = 200;
@@ -21,6 +23,11 @@ pub const RECOVERY_VEL_SIGMA_MPS: f64 = 0.05;
 pub struct GateWatch {
     attempts: u32,
     rejected: u32,
+    /// Sum over the block of the forward residual relative to the reading.
+    rel_sum: f64,
+    /// Mean relative forward residual of the last complete block: how far
+    /// off a scale would have to be to explain it (sets the recovery).
+    pub last_rel_residual: f64,
     /// Rejected fraction of the last complete block.
     pub last_fraction: f64,
     /// The last complete block was a lock-out (an alarm until a block passes).
@@ -28,6 +35,14 @@ pub struct GateWatch {
 }
 
 impl GateWatch {
+    /// Note the forward residual of the attempt about to be pushed, relative
+    /// to the reading (`|r_fwd| / |y|`).
+    pub fn note_residual(&mut self, rel: f64) {
+        if rel.is_finite() {
+            self.rel_sum += rel;
+        }
+    }
+
     /// Count one update attempt; true when it completes a block that is a
     /// lock-out (recover now).
     pub fn push(&mut self, rejected: bool) -> bool {
@@ -37,9 +52,11 @@ impl GateWatch {
             return false;
         }
         self.last_fraction = f64::from(self.rejected) / f64::from(self.attempts);
+        self.last_rel_residual = self.rel_sum / f64::from(self.attempts);
         self.locked_out = self.last_fraction > LOCKOUT_FRACTION;
         self.attempts = 0;
         self.rejected = 0;
+        self.rel_sum = 0.0;
         self.locked_out
     }
 }
@@ -59,5 +76,6 @@ mod tests {
             assert!(!w.push(i % 100 == 0));
         }
         assert!(!w.locked_out && w.last_fraction == 0.01);
+        assert_eq!(w.last_rel_residual, 0.0);
     }
 }

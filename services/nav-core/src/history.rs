@@ -56,10 +56,17 @@ pub struct History {
 impl History {
     /// Start with the state at the end of the alignment.
     pub fn new(s: &NavState) -> Self {
+        let mut h = Self::allocated();
+        h.restart(s);
+        h
+    }
+
+    /// The storage, allocated (at start-up), holding nothing yet.
+    pub fn allocated() -> Self {
         let e = Entry {
-            t_s: s.t_s,
-            v_n: s.v_n,
-            q_nb: s.q_nb,
+            t_s: 0.0,
+            v_n: Vec3::zeros(),
+            q_nb: UnitQuaternion::identity(),
             w_ib_b: Vec3::zeros(),
             int_v: Vec3::zeros(),
             int_w: Vec3::zeros(),
@@ -68,9 +75,36 @@ impl History {
         Self {
             buf: vec![e; HISTORY_LEN],
             head: 0,
-            len: 1,
+            len: 0,
             fb: [Vec3::zeros(); 3],
         }
+    }
+
+    /// No storage (allocates nothing): a placeholder to move out of.
+    pub fn none() -> Self {
+        Self {
+            buf: Vec::new(),
+            head: 0,
+            len: 0,
+            fb: [Vec3::zeros(); 3],
+        }
+    }
+
+    /// Forget everything and start again with `s` (no allocation).
+    pub fn restart(&mut self, s: &NavState) {
+        assert_eq!(self.buf.len(), HISTORY_LEN, "history without storage");
+        self.head = 0;
+        self.len = 1;
+        self.fb = [Vec3::zeros(); 3];
+        self.buf[0] = Entry {
+            t_s: s.t_s,
+            v_n: s.v_n,
+            q_nb: s.q_nb,
+            w_ib_b: Vec3::zeros(),
+            int_v: Vec3::zeros(),
+            int_w: Vec3::zeros(),
+            fb: [Vec3::zeros(); 3],
+        };
     }
 
     fn at(&self, i: usize) -> &Entry {

@@ -494,7 +494,15 @@ impl LdvFilter {
         self.counters.lockouts += 1;
         let p = &mut self.kf.p;
         let add = |p: &mut PMat, i: usize, sig: f64| p[(i, i)] += sig * sig;
-        add(p, idx::DK, self.cfg.prior_sigma.dk);
+        // dk: its prior, or twice the scale the block's residuals ask for.
+        add(
+            p,
+            idx::DK,
+            self.cfg
+                .prior_sigma
+                .dk
+                .max(2.0 * self.gate.last_rel_residual),
+        );
         for i in idx::VEL {
             add(p, i, crate::gate_watch::RECOVERY_VEL_SIGMA_MPS);
         }

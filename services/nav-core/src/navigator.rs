@@ -116,9 +116,25 @@ pub struct Navigator {
     /// The stationary detector from the start: it learns the IMU's spread
     /// at rest during the alignment (S.2) and goes on into navigation.
     det: StationaryDetector<100>,
+    /// The history's storage, allocated at start-up, moved into navigation.
+    spare_hist: History,
     last_t_s: Option<f64>,
     rejected_imu: u64,
     ldv_dropped_queue: u64,
+    /// Queued readings used during a later `push_imu`, oldest first, with
+    /// their outcome and compensated velocity, for [`Navigator::take_processed`].
+    done: [Option<Processed>; QUEUE],
+}
+
+/// A queued reading used during [`Navigator::push_imu`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Processed {
+    /// The reading.
+    pub sample: LdvSample,
+    /// What happened to it.
+    pub outcome: LdvOutcome,
+    /// Its compensated velocity.
+    pub velocity: CompensatedVelocity,
 }
 
 impl Navigator {
@@ -171,9 +187,11 @@ impl Navigator {
                 speed_max: 0.01,
                 ..StationaryConfig::default()
             }),
+            spare_hist: History::allocated(),
             last_t_s: None,
             rejected_imu: 0,
             ldv_dropped_queue: 0,
+            done: [None; QUEUE],
         })
     }
 
@@ -191,8 +209,10 @@ impl Navigator {
                 let st = self.ins.state();
                 let mut filt = LdvFilter::new(&p15, self.cfg.ldv);
                 filt.clock.t_ref_s = sd.state().t_s;
+                let mut hist = std::mem::replace(&mut self.spare_hist, History::none());
+                hist.restart(sd.state());
                 self.aided = Some(Aided {
-                    hist: History::new(sd.state()),
+                    hist,
                     sd,
                     filt,
                     bias_g_b: st.bias_g_b,
@@ -207,8 +227,21 @@ impl Navigator {
             }
             return Ok(());
         };
-        Self::navigate_epoch(a, &mut self.queue, s);
+        Self::navigate_epoch(a, &mut self.queue, &mut self.done, s);
         Ok(())
+    }
+
+    /// The oldest queued reading that a `push_imu` has used since the last
+    /// call (its outcome and compensated velocity), if any: the readings
+    /// [`Navigator::push_ldv`] answered `Queued` for.
+    pub fn take_processed(&mut self) -> Option<Processed> {
+        let i = (0..QUEUE)
+            .filter(|&i| self.done[i].is_some())
+            .min_by(|&i, &j| {
+                let t = |k: usize| self.done[k].map_or(f64::INFINITY, |d| d.sample.t_s);
+                t(i).total_cmp(&t(j))
+            })?;
+        self.done[i].take()
     }
 
     /// One IMU epoch after alignment: strapdown, covariance propagation,
@@ -216,7 +249,12 @@ impl Navigator {
     /// profiler can count the navigation phase alone
     /// (`scripts/filter_instructions.sh`).
     #[inline(never)]
-    fn navigate_epoch(a: &mut Aided, queue: &mut [Option<LdvSample>; QUEUE], s: &ImuIncrement) {
+    fn navigate_epoch(
+        a: &mut Aided,
+        queue: &mut [Option<LdvSample>; QUEUE],
+        done: &mut [Option<Processed>; QUEUE],
+        s: &ImuIncrement,
+    ) {
         // Biases, then (L.21) scale factors and non-orthogonality.
         let inc = a
             .filt
@@ -246,11 +284,27 @@ impl Navigator {
                 });
             let Some(i) = next else { break };
             let Some(l) = queue[i].take() else { break };
-            if a.readiness(&l) == Readiness::Late {
+            let outcome = if a.readiness(&l) == Readiness::Late {
                 a.filt.counters.late += 1;
+                LdvOutcome::Late
             } else {
-                a.use_ldv(&l);
-            }
+                a.use_ldv(&l)
+            };
+            // Kept for `take_processed`; a caller that never takes them
+            // loses the oldest.
+            let slot = (0..QUEUE).find(|&k| done[k].is_none()).unwrap_or_else(|| {
+                (0..QUEUE)
+                    .min_by(|&i, &j| {
+                        let t = |k: usize| done[k].map_or(f64::INFINITY, |d| d.sample.t_s);
+                        t(i).total_cmp(&t(j))
+                    })
+                    .unwrap_or(0)
+            });
+            done[slot] = Some(Processed {
+                sample: l,
+                outcome,
+                velocity: a.velocity,
+            });
         }
     }
 

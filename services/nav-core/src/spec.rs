@@ -92,7 +92,7 @@ impl SensorSpec {
                 });
             }
         }
-        if !(self.bias_drift_tau_s > 0.0) {
+        if self.bias_drift_tau_s <= 0.0 {
             return Err(NavError::Config {
                 field: "bias_drift_tau_s",
                 reason: "must be > 0".into(),

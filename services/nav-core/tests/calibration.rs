@@ -331,3 +331,50 @@ fn a_wrong_saved_value_is_corrected_on_a_new_drive() {
         "the uninflated prior should hold it back: {ek} vs {ef}"
     );
 }
+
+/// Issue 15 item 5, (L.20): no silent lock-out. A wrong dk held with a
+/// collapsed sigma (2 % off at 1e-6: what the issue's late LDV drove dk to
+/// at the first pull-away, or a bad saved calibration): the gate rejects
+/// most readings once the car moves; the watch sees it, reopens dk to what
+/// the residuals ask for, and the filter recovers: dk ends inside its bound
+/// and its sigma, the lock-out is counted, few readings are gated over the
+/// drive. For the paper's model and the realistic one.
+#[test]
+fn a_gate_lockout_is_seen_and_recovered_from() {
+    let cfg = SimConfig::paper(4);
+    let rec = simulate(&drives::paper_drive(30.0), &cfg);
+    let wrong = |mut ldv: LdvFilterConfig| {
+        ldv.prior.dk = cfg.ldv.dk + 2e-2;
+        ldv.prior_sigma.dk = 1e-6;
+        ldv
+    };
+    let (paper, realistic) = std::thread::scope(|s| {
+        let a = s.spawn(|| run(&rec, 900.0, wrong(LdvFilterConfig::paper())));
+        let b = s.spawn(|| run(&rec, 900.0, wrong(LdvFilterConfig::default())));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    for (name, st) in [("paper", &paper), ("realistic", &realistic)] {
+        let c = &st.counters;
+        let err = st.cal.dk - cfg.ldv.dk;
+        println!(
+            "{name} model: lockouts {}, gated {} of {}, dk err {err:+.2e} sigma {:.2e}",
+            c.lockouts,
+            c.rejected,
+            c.updates + c.rejected,
+            st.cal_sigma[2]
+        );
+        assert!(c.lockouts >= 1, "{name}: the lock-out went unseen");
+        assert!(err.abs() < 3e-5, "{name}: dk did not recover: {err}");
+        assert!(
+            err.abs() < 4.0 * st.cal_sigma[2],
+            "{name}: dk error {err} beyond 4 sigma"
+        );
+        assert!(
+            (c.rejected as f64) < 0.02 * (c.updates + c.rejected) as f64,
+            "{name}: {} of {} gated",
+            c.rejected,
+            c.updates + c.rejected
+        );
+        assert!(!st.gate.locked_out, "{name}: still locked out at the end");
+    }
+}

@@ -33,7 +33,8 @@ fn structured_propagation_matches_dense_over_a_drive() {
         v_n: t0.v_b_n,
         pos: t0.pos_b,
     });
-    let qc = error_model::q_continuous(&ImuNoise::navigation_grade());
+    // The filter's own process noise (with the bias drift of (F.7a)).
+    let qc = error_model::q_continuous(&LdvFilterConfig::default().noise);
     // A realistic start: the alignment's SINS covariance and the prior.
     let mut p15 = Mat15::zeros();
     for (i, s) in [

@@ -344,7 +344,7 @@ pub fn verdict_with(
         }
         for (i, name) in ["delay", "clock rate"].iter().enumerate() {
             let z = r.time_err[i] / r.time_sigma[i];
-            if r.time_sigma[i] > 0.0 && !(z.abs() <= 4.0) {
+            if r.time_sigma[i] > 0.0 && (z.abs() > 4.0 || z.is_nan()) {
                 v.bad.push(format!(
                     "seed {} {:?}: {name} error at {z:+.1} sigma",
                     r.seed, r.car
