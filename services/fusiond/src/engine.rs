@@ -123,6 +123,13 @@ impl Fusion {
                 ldv_min_interval_us: ms(t.ldv_min_interval_ms),
                 imu_capacity: 2048,
                 ldv_capacity: 1024,
+                // The navigator's history reaches 0.64 s back; half a
+                // second leaves room for the INS window.
+                ldv_late_horizon_us: if nav_cfg.ldv.timing.estimate {
+                    500_000
+                } else {
+                    0
+                },
             }),
             t0_us: None,
             last_pushed_us: None,

@@ -36,6 +36,12 @@ pub struct MergeConfig {
     pub imu_capacity: usize,
     /// LDV queue capacity.
     pub ldv_capacity: usize,
+    /// A reading older than the last released interval still goes to the
+    /// navigator when it is at most this much older, µs: the realistic
+    /// model takes a reading at the time it describes from its history of
+    /// epochs (docs/ldv-filter.md (L.17)), so a late LDV clock is its
+    /// business, not the merger's. 0: the paper model's rule (dropped).
+    pub ldv_late_horizon_us: i64,
 }
 
 /// Counters of the merger.
@@ -153,8 +159,13 @@ impl<I: Timed, L: Timed> Merger<I, L> {
     /// Offer an LDV reading.
     pub fn push_ldv(&mut self, s: L) {
         let t = s.t_us();
-        // It needs the interval (prev, last] or a later one.
-        if self.released_imu.0.is_some_and(|p| t <= p) {
+        // It needs the interval (prev, last] or a later one, or one the
+        // navigator still holds.
+        if self
+            .released_imu
+            .0
+            .is_some_and(|p| t <= p - self.cfg.ldv_late_horizon_us)
+        {
             self.counters.ldv_late += 1;
             return;
         }
@@ -175,7 +186,11 @@ impl<I: Timed, L: Timed> Merger<I, L> {
         if let (Some(l), Some(last)) = (self.ldv.front(), self.released_imu.1) {
             if l.t_us() <= last {
                 let l = self.ldv.pop_front()?;
-                if self.released_imu.0.is_some_and(|p| l.t_us() <= p) {
+                if self
+                    .released_imu
+                    .0
+                    .is_some_and(|p| l.t_us() <= p - self.cfg.ldv_late_horizon_us)
+                {
                     self.counters.ldv_late += 1;
                     return self.pop(now_ns);
                 }

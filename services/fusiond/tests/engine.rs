@@ -117,3 +117,62 @@ fn engine_calibrates_and_is_independent_of_arrival_order() {
         cal.updates
     );
 }
+
+/// Issue 15 item 2: fusiond takes time as the offline tool does. The LDV's
+/// clock 150 ms behind the IMU's (beyond the 50 ms reorder window that used
+/// to drop such readings as late): the merger hands them to the navigator,
+/// which estimates the delay (-150 ms: the reading's window centre is 150
+/// ms later on the IMU clock than its stamp says) and uses them.
+#[test]
+fn an_ldv_clock_behind_the_imu_is_estimated_not_dropped() {
+    let rec = simulate(&drives::short_drive(60.0, 30.0), &SimConfig::paper(2));
+    let (imu, mut ldv) = common::samples(&rec, T0_US);
+    for l in &mut ldv {
+        l.device_t_us -= 150_000;
+        l.t_ns -= 150_000_000;
+    }
+    let cfg = FusionConfig::from_toml(
+        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 55.0\n[ldv]\ndelay_sigma_ms = 200.0\n",
+    )
+    .unwrap();
+    let mut f = Fusion::new(&cfg, None).unwrap();
+    let mut ev: Vec<(u64, bool, usize)> = imu
+        .iter()
+        .enumerate()
+        .map(|(k, s)| (s.device_t_us + 300, true, k))
+        .chain(
+            ldv.iter()
+                .enumerate()
+                .map(|(k, s)| (s.device_t_us + 150_000 + 2000, false, k)),
+        )
+        .collect();
+    ev.sort();
+    let mut vels = 0;
+    for (arr, is_imu, k) in ev {
+        if is_imu {
+            f.push_imu(&imu[k], arr * 1000);
+        } else {
+            f.push_ldv(&ldv[k], arr * 1000);
+        }
+        while let Some(o) = f.pop_output() {
+            vels += usize::from(matches!(o, Out::Velocity(_)));
+        }
+    }
+    let st = f.state().expect("navigating");
+    let after = ldv
+        .iter()
+        .filter(|l| l.device_t_us + 150_000 - T0_US > 56_000_000)
+        .count();
+    println!(
+        "velocity messages {vels} of {after} readings after the alignment; merger late {}; delay {:.2} +- {:.2} ms",
+        f.merge_counters().ldv_late,
+        st.clock.delay_s * 1e3,
+        st.clock_sigma[0] * 1e3
+    );
+    assert!(vels as f64 >= 0.95 * after as f64, "{vels} of {after}");
+    let err = st.clock.delay_s + 0.150;
+    assert!(
+        err.abs() < 3.0 * st.clock_sigma[0] && err.abs() < 0.002,
+        "delay error {err} s"
+    );
+}

@@ -12,6 +12,7 @@ impl Timed for S {
 
 fn cfg() -> MergeConfig {
     MergeConfig {
+        ldv_late_horizon_us: 0,
         window_ns: 50_000_000,
         ldv_min_interval_us: 5_000,
         imu_capacity: 64,

@@ -16,23 +16,9 @@ use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength, RunResult};
 
 fn runs(jobs: Vec<(u64, Car)>, cfg: LdvFilterConfig) -> Vec<RunResult> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let out = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..2 {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(&(seed, car)) = jobs.get(i) else {
-                    break;
-                };
-                let r = family::run(seed, car, cfg, RunLength::TIER);
-                out.lock().unwrap().push(r);
-            });
-        }
-    });
-    let mut v = out.into_inner().unwrap();
-    v.sort_by_key(|r| r.seed);
-    v
+    family::run_parallel(&jobs, |&(seed, car)| {
+        family::run(seed, car, cfg, RunLength::TIER)
+    })
 }
 
 #[test]

@@ -18,24 +18,10 @@ use nav_sim::family::{self, Car, RunLength, RunResult};
 use nav_sim::Effects;
 
 fn runs(jobs: Vec<(u64, Car, Effects)>) -> Vec<(RunResult, Effects)> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let out = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..2 {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(&(seed, car, on)) = jobs.get(i) else {
-                    break;
-                };
-                let r =
-                    family::run_sensors(seed, car, on, LdvFilterConfig::default(), RunLength::TIER);
-                out.lock().unwrap().push((r, on));
-            });
-        }
-    });
-    let mut v = out.into_inner().unwrap();
-    v.sort_by_key(|(r, _)| r.seed);
-    v
+    family::run_parallel(&jobs, |&(seed, car, on)| {
+        let cfg = LdvFilterConfig::default();
+        (family::run_sensors(seed, car, on, cfg, RunLength::TIER), on)
+    })
 }
 
 fn alone(i: u64) -> Effects {
