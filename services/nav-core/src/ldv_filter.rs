@@ -1,15 +1,15 @@
 //! The calibration filter: 15 SINS error states plus the LDV calibration
 //! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
-use crate::calib::{CalibrationSigma, LdvCalibration, LdvModelKind};
-use crate::error_model::{self, Gdyn, ImuNoise, Mat15};
+use crate::calib::{LdvCalibration, LdvModelKind};
+use crate::error_model::{self, Gdyn, Mat15};
 use crate::gate_watch::GateWatch;
 use crate::idx::{self, at};
-use crate::imu_scale::{Coupling, ImuScale, ImuSpec};
+use crate::imu_scale::{Coupling, ImuScale};
 use crate::kf::{Gated, Kf};
-use crate::ldv_meas::{HMat, MeasOptions};
-use crate::ldv_time::{ClockEstimate, LdvTiming};
+use crate::ldv_meas::HMat;
+use crate::ldv_time::ClockEstimate;
 use crate::propagate::{self, PropWork};
-use crate::row_noise::{RowNoise, RowNoiseConfig};
+use crate::row_noise::RowNoise;
 use crate::types::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
 
@@ -19,189 +19,9 @@ pub use crate::propagate::PMat;
 /// Covariance of the 8 calibration states.
 pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 
-/// Floor of the lateral and vertical NHC rows' noise with the measured row
-/// noise on (L.10c), m/s. The paper's model, without it, uses 20 mm/s.
-pub const NHC_FLOOR_MPS: f64 = 0.012;
-
-/// Configuration of the LDV/NHC aiding and calibration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LdvFilterConfig {
-    /// Measurement model options.
-    pub meas: MeasOptions,
-    /// The LDV's timing and the clock states (L.17)-(L.19).
-    pub timing: LdvTiming,
-    /// The IMU's scale factors and non-orthogonality (L.21)-(L.22).
-    pub imu: ImuSpec,
-    /// LDV row noise as a fraction of speed (1 sigma).
-    pub ldv_sigma_frac: f64,
-    /// LDV row noise floor, m/s.
-    pub ldv_sigma_floor_mps: f64,
-    /// Lateral NHC row noise, m/s.
-    pub nhc_sigma_lat_mps: f64,
-    /// Vertical NHC row noise, m/s.
-    pub nhc_sigma_up_mps: f64,
-    /// Colour-aware row noise measured from the residuals (L.10a)-(L.10d);
-    /// the sigmas above are then the floors of the white part.
-    pub row_noise: RowNoiseConfig,
-    /// NIS gate (chi-square, 3 dof); 16.27 = 99.9 %.
-    pub gate_nis: f64,
-    /// No LDV/NHC update below this speed, m/s.
-    pub min_speed_mps: f64,
-    /// Zero-velocity update noise when stationary, m/s.
-    pub zupt_sigma_mps: f64,
-    /// Prior calibration (also the value used where a state is off).
-    pub prior: LdvCalibration,
-    /// Prior 1-sigma.
-    pub prior_sigma: CalibrationSigma,
-    /// Full prior covariance of the 8 calibration states (a saved
-    /// calibration); when set it replaces their `prior_sigma` diagonal.
-    pub prior_cov: Option<Cov8>,
-    /// IMU noise for the process model.
-    pub noise: ImuNoise,
-    /// A parameter is reported converged when its sigma is below this
-    /// (state order of [`idx::CAL`]).
-    pub converged_sigma: [f64; 8],
-}
-
-impl LdvFilterConfig {
-    /// The paper's 23-state filter: carrier-centre model, no car states,
-    /// white row noise as configured (`--model paper`).
-    pub fn paper() -> Self {
-        let mut c = Self::default();
-        c.meas.slip_state = false;
-        c.meas.pitch_state = false;
-        c.meas.car_states = false;
-        c.timing = LdvTiming::at_stamp();
-        c.imu = ImuSpec::off();
-        c.noise = ImuNoise::navigation_grade();
-        c.row_noise.enabled = false;
-        c.nhc_sigma_lat_mps = 0.02;
-        c.nhc_sigma_up_mps = 0.02;
-        c.prior.roll_axis = 0.0;
-        c
-    }
-
-    /// Whether any car state (beyond the paper's 23) is in use.
-    pub fn any_car_state(&self) -> bool {
-        let m = &self.meas;
-        m.model == LdvModelKind::CarrierCentre && (m.slip_state || m.pitch_state || m.car_states)
-    }
-
-    /// Whether any state beyond the paper's 23 (car or time) is in use.
-    pub fn beyond_paper(&self) -> bool {
-        self.any_car_state() || self.timing.estimate || self.imu.estimate
-    }
-}
-
-impl Default for LdvFilterConfig {
-    fn default() -> Self {
-        // Converged = 1 sigma below half the accuracy target (0.005 deg,
-        // 3e-5, 5 mm): 2 sigma inside it.
-        let phi = (0.005f64 / 2.0).to_radians();
-        let lev = 0.005 / 2.0;
-        Self {
-            meas: MeasOptions {
-                model: LdvModelKind::CarrierCentre,
-                exact_rotation: true,
-                slip_state: true,
-                pitch_state: true,
-                car_states: true,
-            },
-            timing: LdvTiming::default(),
-            imu: ImuSpec::default(),
-            ldv_sigma_frac: 1e-3,
-            ldv_sigma_floor_mps: 2e-3,
-            nhc_sigma_lat_mps: NHC_FLOOR_MPS,
-            nhc_sigma_up_mps: NHC_FLOOR_MPS,
-            row_noise: RowNoiseConfig::default(),
-            gate_nis: 16.27,
-            min_speed_mps: 0.5,
-            zupt_sigma_mps: 2e-3,
-            prior: LdvCalibration {
-                roll_axis: crate::calib::ROLL_AXIS_PRIOR.0,
-                ..LdvCalibration::default()
-            },
-            prior_sigma: CalibrationSigma::default(),
-            prior_cov: None,
-            noise: {
-                let (g, a, tau) = crate::error_model::NAV_GRADE_DRIFT;
-                ImuNoise::navigation_grade().with_bias_drift(g, a, tau)
-            },
-            converged_sigma: [phi, phi, 1.5e-5, lev, lev, lev, lev, lev],
-        }
-    }
-}
-
-/// Process noise between drives, 1 sigma per drive of the 8 calibration
-/// states ([`idx::CAL`] order), eq. (L.16): what a saved calibration's
-/// covariance gains before it becomes the next drive's prior, so that sigma
-/// cannot shrink forever over many drives and a sensor that moved (a
-/// remount, a knock, temperature) is found again. Mounting repeatability of
-/// a bolted bracket: 0.002 deg, LDV scale 1e-5 (temperature), 2 mm.
-pub const BETWEEN_DRIVES_SIGMA: [f64; 8] = [
-    0.002 * std::f64::consts::PI / 180.0,
-    0.002 * std::f64::consts::PI / 180.0,
-    1e-5,
-    0.002,
-    0.002,
-    0.002,
-    0.002,
-    0.002,
-];
-
-/// A saved calibration's covariance as the next drive's prior, eq. (L.16):
-/// `P_prior = P_saved + diag(BETWEEN_DRIVES_SIGMA^2)`.
-pub fn between_drives(saved: &Cov8) -> Cov8 {
-    let mut p = *saved;
-    for (i, s) in BETWEEN_DRIVES_SIGMA.iter().enumerate() {
-        p[(i, i)] += s * s;
-    }
-    p
-}
-
-/// What happened to one LDV sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum LdvOutcome {
-    /// Used in an LDV/NHC update.
-    Updated {
-        /// Its NIS.
-        nis: f64,
-    },
-    /// Rejected by the NIS gate.
-    Gated {
-        /// Its NIS.
-        nis: f64,
-    },
-    /// Below the minimum speed and not stationary: not used.
-    Slow,
-    /// Used in a zero-velocity update.
-    Zupt,
-    /// Queued until the IMU epochs covering its window arrive.
-    Queued,
-    /// Its window starts before the oldest INS epoch kept: dropped (counted late).
-    Late,
-    /// Received during alignment: not used.
-    Aligning,
-}
-
-/// Counters, reported by the services.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct LdvCounters {
-    /// LDV/NHC updates applied.
-    pub updates: u64,
-    /// Rejected by the gate.
-    pub rejected: u64,
-    /// Too slow to use.
-    pub slow: u64,
-    /// Zero-velocity updates.
-    pub zupts: u64,
-    /// Older than the previous IMU epoch (late): dropped.
-    pub late: u64,
-    /// Invalid (non-finite or implausible).
-    pub invalid: u64,
-    /// Gate lock-outs detected and recovered from (L.20).
-    pub lockouts: u64,
-}
+pub use crate::ldv_config::{
+    between_drives, LdvCounters, LdvFilterConfig, LdvOutcome, BETWEEN_DRIVES_SIGMA, NHC_FLOOR_MPS,
+};
 
 /// The filter: covariance and the calibration estimate.
 #[derive(Debug, Clone)]
