@@ -80,6 +80,16 @@ fn main() {
             if what.contains("nozupt") {
                 c.min_speed_mps = 0.0;
             }
+            if what.contains("norownoise") {
+                c.row_noise.enabled = false;
+            }
+            if what.contains("notime") {
+                c.timing.estimate = false;
+                c.timing.ins_window_s = 0.0;
+            }
+            if what.contains("noimustates") {
+                c.imu = nav_core::imu_scale::ImuSpec::off();
+            }
             c
         },
     })
