@@ -339,7 +339,7 @@ impl FusionConfig {
         ldv.min_speed_mps = f.min_speed_mps;
         self.sensor_spec().apply(&mut ldv).map_err(|e| match e {
             nav_core::NavError::Config { field, reason } if field.contains('.') => {
-                bad(field, reason)
+                bad(toml_name(field), reason)
             }
             nav_core::NavError::Config { field, reason } => {
                 let section = if field.starts_with("ldv_") || field.starts_with("clock") {
@@ -353,6 +353,22 @@ impl FusionConfig {
             other => FusionError::from(other),
         })?;
         Ok(NavigatorConfig { ins, ldv })
+    }
+}
+
+/// The file's name of a nav-core field checked after the units are
+/// converted (the data sheets' sections).
+fn toml_name(field: &str) -> &str {
+    match field {
+        "ldv.timing.window_s" => "ldv.window_ms",
+        "ldv.timing.latency_s" => "ldv.latency_ms",
+        "ldv.timing.delay_sigma_s" => "ldv.delay_sigma_ms",
+        "ldv.timing.rate_sigma" => "ldv.clock_rate_sigma_ppm",
+        "imu.gyro_scale_sigma" => "imu.gyro_scale_ppm",
+        "imu.gyro_nonorth_sigma_rad" => "imu.gyro_nonorth_arcsec",
+        "imu.accel_scale_sigma" => "imu.accel_scale_ppm",
+        "imu.accel_nonorth_sigma_rad" => "imu.accel_nonorth_arcsec",
+        other => other,
     }
 }
 

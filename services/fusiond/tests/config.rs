@@ -17,6 +17,9 @@ fn deployed_example_parses() {
     .unwrap();
     let c = FusionConfig::from_toml(&text).unwrap();
     assert_eq!(c.site.static_s, 900.0);
+    // Its data sheets are the defaults written out.
+    assert_eq!(c.imu, fusiond::config::ImuSection::default());
+    assert_eq!(c.ldv, fusiond::config::LdvSection::default());
     c.navigator().unwrap();
 }
 
@@ -35,6 +38,11 @@ fn bad_values_name_their_field() {
             "[calibration]\nsave_period_s = nan\n",
             "calibration.save_period_s",
         ),
+        ("[imu]\ngyro_scale_ppm = -1.0\n", "imu.gyro_scale_ppm"),
+        ("[imu]\nbias_drift_tau_s = 0.0\n", "imu.bias_drift_tau_s"),
+        ("[ldv]\nlatency_ms = 500.0\n", "ldv.latency_ms"),
+        ("[imu]\naccel_scale_ppm = 50000.0\n", "imu.accel_scale_ppm"),
+        ("[ldv]\nwindow_ms = nan\n", "ldv.window_ms"),
     ] {
         let e = err(&format!("{SITE}{extra}"));
         assert!(e.contains(field), "{extra:?}: {e}");
