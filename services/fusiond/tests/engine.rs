@@ -22,6 +22,16 @@ fn config(static_s: f64) -> FusionConfig {
 
 /// Feed with arrival time = sample time + latency (IMU jitter by index).
 fn run(cfg: &FusionConfig, imu: &[ImuSample], ldv: &[LdvSample], ldv_lat_us: u64) -> Vec<Out> {
+    run_engine(cfg, imu, ldv, ldv_lat_us).1
+}
+
+/// [`run`], keeping the engine.
+fn run_engine(
+    cfg: &FusionConfig,
+    imu: &[ImuSample],
+    ldv: &[LdvSample],
+    ldv_lat_us: u64,
+) -> (Fusion, Vec<Out>) {
     let mut ev: Vec<(u64, bool, usize)> = imu
         .iter()
         .enumerate()
@@ -47,7 +57,7 @@ fn run(cfg: &FusionConfig, imu: &[ImuSample], ldv: &[LdvSample], ldv_lat_us: u64
     }
     assert_eq!(f.merge_counters().ldv_late, 0, "{:?}", f.merge_counters());
     assert_eq!(f.counters.align_restarts, 0);
-    out
+    (f, out)
 }
 
 #[test]
@@ -135,29 +145,9 @@ fn an_ldv_clock_behind_the_imu_is_estimated_not_dropped() {
         "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 55.0\n[ldv]\ndelay_sigma_ms = 200.0\n",
     )
     .unwrap();
-    let mut f = Fusion::new(&cfg, None).unwrap();
-    let mut ev: Vec<(u64, bool, usize)> = imu
-        .iter()
-        .enumerate()
-        .map(|(k, s)| (s.device_t_us + 300, true, k))
-        .chain(
-            ldv.iter()
-                .enumerate()
-                .map(|(k, s)| (s.device_t_us + 150_000 + 2000, false, k)),
-        )
-        .collect();
-    ev.sort();
-    let mut vels = 0;
-    for (arr, is_imu, k) in ev {
-        if is_imu {
-            f.push_imu(&imu[k], arr * 1000);
-        } else {
-            f.push_ldv(&ldv[k], arr * 1000);
-        }
-        while let Some(o) = f.pop_output() {
-            vels += usize::from(matches!(o, Out::Velocity(_)));
-        }
-    }
+    // Arrival 2 ms after the true time: 152 ms after the LDV's own stamp.
+    let (f, out) = run_engine(&cfg, &imu, &ldv, 152_000);
+    let vels = out.iter().filter(|o| matches!(o, Out::Velocity(_))).count();
     let st = f.state().expect("navigating");
     let after = ldv
         .iter()
