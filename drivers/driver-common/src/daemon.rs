@@ -13,6 +13,16 @@ pub fn init_logging() {
     if std::env::var_os("JOURNAL_STREAM").is_some() {
         match tracing_journald::layer() {
             Ok(j) => {
+                // syslog's levels, not the crate's default (INFO as notice):
+                // routine lines are info (6), DEBUG and TRACE are debug (7),
+                // so `journalctl -p notice` shows only what needs a look.
+                let j = j.with_priority_mappings(tracing_journald::PriorityMappings {
+                    error: tracing_journald::Priority::Error,
+                    warn: tracing_journald::Priority::Warning,
+                    info: tracing_journald::Priority::Informational,
+                    debug: tracing_journald::Priority::Debug,
+                    trace: tracing_journald::Priority::Debug,
+                });
                 tracing_subscriber::registry().with(filter).with(j).init();
                 return;
             }

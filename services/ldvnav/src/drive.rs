@@ -17,6 +17,9 @@ pub enum DriveName {
     Straight,
     /// One hour: 5 min static, the paper drive's manoeuvres twice, standing to the hour.
     Hour,
+    /// About 16 min for restarts: 60 s static, then three times the short drive's
+    /// manoeuvres, each followed by a 60 s stop.
+    Stops,
 }
 
 impl DriveName {
@@ -27,6 +30,7 @@ impl DriveName {
             Self::Short => (drives::short_drive(60.0, 30.0), 60.0),
             Self::Straight => (drives::straight_drive(900.0, 600.0, 30.0), 900.0),
             Self::Hour => (drives::hour_drive(30.0), 300.0),
+            Self::Stops => (drives::stops_drive(60.0, 60.0, 3, 30.0), 60.0),
         }
     }
 }

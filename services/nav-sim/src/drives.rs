@@ -72,9 +72,25 @@ fn paper_moves(b: ProfileBuilder) -> ProfileBuilder {
 /// A shorter drive for quick tests: `static_s` static, then two turns, a
 /// U-turn and a hill (about 5 minutes of motion).
 pub fn short_drive(static_s: f64, yaw0_deg: f64) -> Profile {
-    ProfileBuilder::new(yaw0_deg.to_radians())
-        .stand(static_s)
-        .accelerate(15.0, 10.0)
+    short_moves(ProfileBuilder::new(yaw0_deg.to_radians()).stand(static_s))
+        .stand(5.0)
+        .build()
+}
+
+/// A drive with stops for restarts (the systemd tier): `static_s` static,
+/// then `laps` times the manoeuvres of [`short_drive`], each followed by a
+/// stop of `stop_s` (long enough for a restarted fusiond to align again).
+pub fn stops_drive(static_s: f64, stop_s: f64, laps: usize, yaw0_deg: f64) -> Profile {
+    let mut b = ProfileBuilder::new(yaw0_deg.to_radians()).stand(static_s);
+    for _ in 0..laps {
+        b = short_moves(b).stand(stop_s);
+    }
+    b.build()
+}
+
+/// The manoeuvres of [`short_drive`], from rest to rest.
+fn short_moves(b: ProfileBuilder) -> ProfileBuilder {
+    b.accelerate(15.0, 10.0)
         .cruise(20.0)
         .turn(12.0, 90.0)
         .hill(30.0, 3.0)
@@ -86,8 +102,6 @@ pub fn short_drive(static_s: f64, yaw0_deg: f64) -> Profile {
         .cruise(20.0)
         .turn(15.0, 45.0)
         .accelerate(15.0, -12.0)
-        .stand(5.0)
-        .build()
 }
 
 /// Control drive: static start, then straight at constant speed (no
