@@ -7,6 +7,7 @@
 #![forbid(unsafe_code)]
 
 pub mod config;
+pub mod drain;
 pub mod engine;
 pub mod inputs;
 pub mod msgs;

@@ -10,6 +10,7 @@ use driver_common::{
     IpcSettings, SystemdNotifier, Wakeable,
 };
 use fusiond::config::FusionConfig;
+use fusiond::drain::drain_in_time_order;
 use fusiond::engine::{Fusion, Out};
 use fusiond::persist::{self, Loaded};
 use ldvnav_types::{
@@ -152,19 +153,14 @@ fn run(cli: &Cli) -> Result<()> {
         if !wait_once(&ws, &attached, Duration::from_millis(100)) {
             break;
         }
-        // Both queues drained; the engine orders them by time.
-        while let Some(s) = imu.receive()? {
-            engine.push_imu(&s, monotonic_ns());
-            while let Some(o) = engine.pop_output() {
-                pubs.publish(o)?;
-            }
-        }
-        while let Some(s) = ldv.receive()? {
-            engine.push_ldv(&s, monotonic_ns());
-            while let Some(o) = engine.pop_output() {
-                pubs.publish(o)?;
-            }
-        }
+        // Both queues drained in the order the drivers read the samples.
+        drain_in_time_order(
+            &mut engine,
+            || imu.receive().map_err(anyhow::Error::from),
+            || ldv.receive().map_err(anyhow::Error::from),
+            monotonic_ns(),
+            |o| pubs.publish(o),
+        )?;
         engine.tick(monotonic_ns());
         while let Some(o) = engine.pop_output() {
             pubs.publish(o)?;
