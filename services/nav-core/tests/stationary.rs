@@ -43,3 +43,54 @@ fn detects_rest_and_rejects_manoeuvres() {
     assert!(cruise_imu_only > 0);
     assert_eq!(cruise_speed, 0);
 }
+
+/// The speed gate looks at every reading of the window, not the latest: a
+/// car creeping at 0.3 m/s for one reading and reading zero since is not at
+/// rest until a whole window of zero readings has passed.
+#[test]
+fn one_moving_reading_inside_the_window_is_not_rest() {
+    use nalgebra::Vector3;
+    use nav_core::types::ImuIncrement;
+    const W: usize = 200;
+    let mut det = StationaryDetector::<W>::new(StationaryConfig::default());
+    let still = |k: usize| {
+        ImuIncrement::from_rates(
+            (k + 1) as f64 * 0.005,
+            0.005,
+            Vector3::zeros(),
+            Vector3::new(0.0, 0.0, 9.79),
+        )
+    };
+    let mut k = 0;
+    // A full window at rest, LDV reading zero every second epoch.
+    while k < 2 * W {
+        det.push_imu(&still(k));
+        if k % 2 == 0 {
+            det.push_speed(0.0);
+        }
+        k += 1;
+    }
+    assert!(det.is_stationary());
+    // One creeping reading, then zeros again.
+    det.push_speed(0.3);
+    let creep_at = k;
+    let mut back_at = None;
+    while k < creep_at + 2 * W {
+        det.push_imu(&still(k));
+        if k % 2 == 0 {
+            det.push_speed(0.0);
+        }
+        if det.is_stationary() && back_at.is_none() {
+            back_at = Some(k);
+        }
+        k += 1;
+    }
+    // The latest reading is zero from the next epoch on; rest comes back
+    // only once the creeping reading has left the window.
+    assert_eq!(
+        back_at,
+        Some(creep_at + W - 1),
+        "epochs after the creep: {:?}",
+        back_at.map(|b| b - creep_at)
+    );
+}
