@@ -71,6 +71,7 @@
 
 #define LDVNAV_DR_INITIALISED (1u << 0)
 #define LDVNAV_DR_VELOCITY_STALE (1u << 1)
+#define LDVNAV_DR_RAW_LDV (1u << 2)
 
 #define LDVNAV_DRIVER_IMU_CAN 1u
 #define LDVNAV_DRIVER_LDV_SERIAL 2u

@@ -296,6 +296,9 @@ pub struct DrMsg {
 pub mod dr_flags {
     /// Initialised from fusiond's aligned state.
     pub const INITIALISED: u32 = 1 << 0;
-    /// No compensated velocity for longer than the timeout: the last one is held.
+    /// No compensated velocity from fusiond for longer than the timeout.
     pub const VELOCITY_STALE: u32 = 1 << 1;
+    /// fusiond's velocity stale: the raw `ldvnav/ldv` readings are used,
+    /// compensated with the last calibration fusiond published.
+    pub const RAW_LDV: u32 = 1 << 2;
 }

@@ -4,11 +4,15 @@
 //! gyro bias), velocity from each LDV reading compensated with fusiond's
 //! current calibration (the `full` variant of `nav_core::dr`), position
 //! integrated (D.1)-(D.3). Readings fusiond flagged as outliers (`GATED`) are
-//! not used; the last good one is held. Pure: the process feeds it messages.
+//! not used; the last good one is held. While fusiond's velocity is stale
+//! (fusiond stopped, restarting, hung) the raw LDV readings take its place,
+//! compensated with the last calibration fusiond published, and the output
+//! says so (`RAW_LDV`); fusiond's velocity takes over again as soon as it
+//! comes back. Pure: the process feeds it messages.
 #![forbid(unsafe_code)]
 use ldvnav_types::{
-    dr_flags, imu_flags, nav_flags, velocity_flags, CalibrationMsg, DrMsg, ImuSample, NavStateMsg,
-    VelocityMsg, SCHEMA_VERSION,
+    dr_flags, imu_flags, ldv_flags, nav_flags, velocity_flags, CalibrationMsg, DrMsg, ImuSample,
+    LdvSample, NavStateMsg, VelocityMsg, SCHEMA_VERSION,
 };
 use nav_core::calib::LdvCalibration;
 use nav_core::dr::{DeadReckoner, DrVariant};
@@ -20,6 +24,9 @@ use nav_core::{Geodetic, ImuIncrement, NavState, Vec3};
 const RING: usize = 512;
 /// Velocity messages that may wait for their place among the IMU epochs.
 const PENDING: usize = 16;
+/// Raw LDV readings that may wait for their IMU epochs (a 20 ms wake-up
+/// period holds 2 at 100 Hz, 100 in a 50x replay).
+const RAW: usize = 128;
 /// A velocity message further ahead of the latest IMU epoch than this, µs,
 /// is not waiting for IMU epochs still to come (the time bases disagree,
 /// e.g. after a fusiond restart): it takes effect at once.
@@ -33,15 +40,29 @@ pub struct DrService {
     ring: [(u64, u64); RING],
     /// nav time - IMU device time, µs (from the initialising nav message).
     offset_us: Option<i64>,
-    last_velocity_t_us: Option<u64>,
     /// Velocity messages received, not yet applied (oldest first).
     pending: [Option<VelocityMsg>; PENDING],
     /// Nav time of the last IMU epoch integrated, µs.
     last_imu_t_nav_us: Option<u64>,
     /// An aligned nav message whose IMU epoch has not been seen yet.
     pending_nav: Option<NavStateMsg>,
+    /// IMU device time of the last epoch when a good velocity message of
+    /// fusiond's was applied, µs (its own clock: fusiond's time base changes
+    /// when fusiond restarts, the IMU's does not).
+    last_velocity_dev_us: Option<u64>,
+    /// IMU device time of the latest epoch, µs.
+    last_imu_dev_us: Option<u64>,
+    /// Raw LDV readings (reception time ns, speed), oldest first by time.
+    raw: [Option<(u64, f64)>; RAW],
+    /// Whether the raw readings stand in for fusiond's velocity.
+    fallback_enabled: bool,
+    on_raw: bool,
     /// Velocity messages not used (outliers, invalid).
     pub skipped: u64,
+    /// Raw LDV readings used while fusiond's velocity was stale.
+    pub raw_used: u64,
+    /// Switches to the raw readings.
+    pub fallbacks: u64,
 }
 
 impl DrService {
@@ -53,11 +74,66 @@ impl DrService {
             cal: None,
             ring: [(u64::MAX, 0); RING],
             offset_us: None,
-            last_velocity_t_us: None,
             pending: [None; PENDING],
             last_imu_t_nav_us: None,
             pending_nav: None,
+            last_velocity_dev_us: None,
+            last_imu_dev_us: None,
+            raw: [None; RAW],
+            fallback_enabled: true,
+            on_raw: false,
             skipped: 0,
+            raw_used: 0,
+            fallbacks: 0,
+        }
+    }
+
+    /// Without the raw-LDV fallback: the last good reading is held while
+    /// fusiond's velocity is stale (the comparison of the fallback's test).
+    pub fn without_raw_fallback(mut self) -> Self {
+        self.fallback_enabled = false;
+        self
+    }
+
+    /// A raw reading of the LDV driver (`ldvnav/ldv`). Used only while
+    /// fusiond's velocity is stale, in reception order among the IMU epochs.
+    pub fn push_raw_ldv(&mut self, l: &LdvSample) {
+        let ok = l.flags & ldv_flags::VALID != 0
+            && l.flags & ldv_flags::LOW_SIGNAL == 0
+            && l.speed_mps.is_finite()
+            && l.speed_mps.abs() < 100.0;
+        if !ok || !self.fallback_enabled {
+            return;
+        }
+        if self.raw.iter().all(Option::is_some) {
+            // Full: the oldest goes (applied if the fallback is on).
+            self.apply_raw_up_to(self.oldest_raw_t().unwrap_or(0));
+        }
+        if let Some(slot) = self.raw.iter_mut().find(|r| r.is_none()) {
+            *slot = Some((l.t_ns, l.speed_mps));
+        }
+    }
+
+    fn oldest_raw_t(&self) -> Option<u64> {
+        self.raw.iter().flatten().map(|r| r.0).min()
+    }
+
+    /// Take the raw readings received up to `t_ns`, oldest first; applied
+    /// while on the fallback, dropped otherwise.
+    fn apply_raw_up_to(&mut self, t_ns: u64) {
+        loop {
+            let next = (0..RAW)
+                .filter(|&i| self.raw[i].is_some_and(|r| r.0 <= t_ns))
+                .min_by_key(|&i| self.raw[i].map_or(u64::MAX, |r| r.0));
+            let Some((_, speed)) = next.and_then(|i| self.raw[i].take()) else {
+                return;
+            };
+            if self.on_raw {
+                if let Some(dr) = self.dr.as_mut() {
+                    dr.push_ldv(speed);
+                    self.raw_used += 1;
+                }
+            }
         }
     }
 
@@ -183,7 +259,11 @@ impl DrService {
         match self.dr.as_mut() {
             Some(dr) if good => {
                 dr.push_ldv(v.reading_mps);
-                self.last_velocity_t_us = Some(v.t_nav_us);
+                self.last_velocity_dev_us = self.last_imu_dev_us;
+                if self.on_raw {
+                    self.on_raw = false;
+                    tracing::info!("fusiond's velocity is back: raw LDV fallback off");
+                }
             }
             _ => self.skipped += 1,
         }
@@ -215,6 +295,17 @@ impl DrService {
             self.apply_pending_up_to(t_prev);
         }
         self.last_imu_t_nav_us = Some(t_nav_us);
+        self.last_imu_dev_us = Some(s.device_t_us);
+        // fusiond's velocity stale (measured on the IMU's clock)?
+        let stale = self
+            .last_velocity_dev_us
+            .is_none_or(|t| s.device_t_us.saturating_sub(t) > stale_after_us);
+        if stale && self.fallback_enabled && !self.on_raw && self.last_velocity_dev_us.is_some() {
+            self.on_raw = true;
+            self.fallbacks += 1;
+            tracing::warn!("fusiond's velocity stale: dead reckoning on the raw LDV readings with the last calibration");
+        }
+        self.apply_raw_up_to(s.t_ns);
         let dr = self.dr.as_mut()?;
         dr.push_imu(&ImuIncrement {
             t_s: s.device_t_us as f64 * 1e-6,
@@ -224,11 +315,11 @@ impl DrService {
         });
         let st = dr.state();
         let mut flags = dr_flags::INITIALISED;
-        if self
-            .last_velocity_t_us
-            .is_none_or(|t| t_nav_us.saturating_sub(t) > stale_after_us)
-        {
+        if stale {
             flags |= dr_flags::VELOCITY_STALE;
+        }
+        if self.on_raw {
+            flags |= dr_flags::RAW_LDV;
         }
         let e = euler_from_c_nb(&st.c_nb());
         Some(DrMsg {

@@ -11,7 +11,9 @@ use driver_common::{
     attach, init_logging, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber,
     IpcSettings, SystemdNotifier, Wakeable,
 };
-use ldvnav_types::{service, CalibrationMsg, DrMsg, ImuSample, NavStateMsg, VelocityMsg};
+use ldvnav_types::{
+    service, CalibrationMsg, DrMsg, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
+};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -33,6 +35,10 @@ struct Cli {
     /// The velocity counts as stale after this long without a good reading, ms.
     #[arg(long, default_value_t = 500)]
     stale_ms: u64,
+    /// Hold the last reading while fusiond's velocity is stale instead of
+    /// dead reckoning on the raw LDV readings with the last calibration.
+    #[arg(long)]
+    no_raw_fallback: bool,
 }
 
 fn run(cli: &Cli) -> Result<()> {
@@ -41,6 +47,9 @@ fn run(cli: &Cli) -> Result<()> {
     let cfg = fusiond::config::FusionConfig::from_toml(&text)
         .with_context(|| format!("{}: invalid configuration", cli.config.display()))?;
     let mut svc = DrService::new(cfg.navigator()?.ldv.meas);
+    if cli.no_raw_fallback {
+        svc = svc.without_raw_fallback();
+    }
     let node = node(&IpcSettings::from_env("deadreckond")?)?;
     // Woken by fusiond's velocity (100 Hz) and calibration only; the IMU
     // and nav streams are drained at each wake-up without listeners of
@@ -54,6 +63,8 @@ fn run(cli: &Cli) -> Result<()> {
         service::CALIBRATION_EVENT,
     )?;
     let nav = EventSubscriber::<NavStateMsg>::polling(&node, service::NAV)?;
+    // The raw LDV, for the fallback while fusiond's velocity is stale.
+    let ldv = EventSubscriber::<LdvSample>::polling(&node, service::LDV)?;
     let mut out = EventPublisher::<DrMsg>::new(&node, service::DR, service::DR_EVENT)?;
     let ws = waitset()?;
     let guards = [attach(&ws, &vel)?, attach(&ws, &cal)?];
@@ -80,6 +91,9 @@ fn run(cli: &Cli) -> Result<()> {
         while let Some(n) = nav.receive()? {
             svc.push_nav(&n);
         }
+        while let Some(l) = ldv.receive()? {
+            svc.push_raw_ldv(&l);
+        }
         timeout = IDLE_WAIT;
         while let Some(s) = imu.receive()? {
             timeout = BUSY_WAIT;
@@ -100,11 +114,13 @@ fn run(cli: &Cli) -> Result<()> {
     }
     sd.stopping();
     println!(
-        "deadreckond: published {} positions; IMU lost {}, velocity lost {}, {} readings skipped",
+        "deadreckond: published {} positions; IMU lost {}, velocity lost {}, {} readings skipped; raw LDV fallbacks {} ({} readings)",
         out.next_seq,
         imu.seq().lost,
         vel.seq().lost,
-        svc.skipped
+        svc.skipped,
+        svc.fallbacks,
+        svc.raw_used
     );
     Ok(())
 }
