@@ -13,10 +13,12 @@ use iceoryx2::prelude::*;
 use thiserror::Error;
 
 mod daemon;
+mod leftovers;
 mod pace;
 mod sub;
 mod wait;
 pub use daemon::{init_logging, SystemdNotifier};
+pub use leftovers::{remove_leftovers, Leftovers, SHARED_PREFIX};
 pub use pace::{Due, ReplayPace};
 pub use sub::{EventSubscriber, SeqTracker, SeqVerdict, Sequenced};
 pub use wait::{attach, wait_once, waitset, Wakeable};

@@ -38,7 +38,7 @@ pub fn prepare(sys: &mut System, dir: &Path, profile: &Profile, seed: u64, stati
         })
         .collect();
     nav_io::write_ldv_csv(&ldv_csv, &rows).unwrap();
-    let candump = dir.join("imu.candump");
+    let candump = dir.join("imu.log");
     let capture = dir.join("ldv.ldvcap");
     sys.spawn(
         "enc-imu",

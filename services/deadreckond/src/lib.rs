@@ -46,12 +46,11 @@ pub struct DrService {
     last_imu_t_nav_us: Option<u64>,
     /// An aligned nav message whose IMU epoch has not been seen yet.
     pending_nav: Option<NavStateMsg>,
-    /// IMU device time of the last epoch when a good velocity message of
-    /// fusiond's was applied, µs (its own clock: fusiond's time base changes
-    /// when fusiond restarts, the IMU's does not).
-    last_velocity_dev_us: Option<u64>,
-    /// IMU device time of the latest epoch, µs.
-    last_imu_dev_us: Option<u64>,
+    /// Reception time (the drivers' CLOCK_MONOTONIC stamp) of the LDV
+    /// reading behind the last good velocity message, ns: staleness is
+    /// judged on the clock the IMU samples are stamped with, which a fusiond
+    /// restart does not change (its navigation time base does).
+    last_velocity_rx_ns: Option<u64>,
     /// Raw LDV readings (reception time ns, speed), oldest first by time.
     raw: [Option<(u64, f64)>; RAW],
     /// Whether the raw readings stand in for fusiond's velocity.
@@ -77,8 +76,7 @@ impl DrService {
             pending: [None; PENDING],
             last_imu_t_nav_us: None,
             pending_nav: None,
-            last_velocity_dev_us: None,
-            last_imu_dev_us: None,
+            last_velocity_rx_ns: None,
             raw: [None; RAW],
             fallback_enabled: true,
             on_raw: false,
@@ -259,7 +257,7 @@ impl DrService {
         match self.dr.as_mut() {
             Some(dr) if good => {
                 dr.push_ldv(v.reading_mps);
-                self.last_velocity_dev_us = self.last_imu_dev_us;
+                self.last_velocity_rx_ns = Some(v.source_t_ns);
                 if self.on_raw {
                     self.on_raw = false;
                     tracing::info!("fusiond's velocity is back: raw LDV fallback off");
@@ -270,6 +268,8 @@ impl DrService {
     }
 
     /// One IMU epoch; returns the dead-reckoned state once started.
+    /// `stale_after_us`: fusiond's velocity counts as stale when the epoch was
+    /// received this long after the reading of the last good velocity message.
     pub fn push_imu(&mut self, s: &ImuSample, stale_after_us: u64) -> Option<DrMsg> {
         self.ring[(s.seq % RING as u64) as usize] = (s.seq, s.device_t_us);
         if let Some(n) = self.pending_nav.filter(|n| n.source_seq == s.seq) {
@@ -295,12 +295,11 @@ impl DrService {
             self.apply_pending_up_to(t_prev);
         }
         self.last_imu_t_nav_us = Some(t_nav_us);
-        self.last_imu_dev_us = Some(s.device_t_us);
-        // fusiond's velocity stale (measured on the IMU's clock)?
+        // fusiond's velocity stale, on the reception clock?
         let stale = self
-            .last_velocity_dev_us
-            .is_none_or(|t| s.device_t_us.saturating_sub(t) > stale_after_us);
-        if stale && self.fallback_enabled && !self.on_raw && self.last_velocity_dev_us.is_some() {
+            .last_velocity_rx_ns
+            .is_none_or(|t| s.t_ns.saturating_sub(t) > stale_after_us.saturating_mul(1000));
+        if stale && self.fallback_enabled && !self.on_raw && self.last_velocity_rx_ns.is_some() {
             self.on_raw = true;
             self.fallbacks += 1;
             tracing::warn!("fusiond's velocity stale: dead reckoning on the raw LDV readings with the last calibration");

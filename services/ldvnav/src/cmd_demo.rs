@@ -81,7 +81,8 @@ pub fn run(a: &Args) -> Result<()> {
     let bins = Bins::locate()?;
     let pid = std::process::id();
     let mut sys = System::new(bins, &a.out.join("processes"), &format!("ldvdemo{pid}_"))?;
-    let candump = rec_dir.join("imu.candump");
+    // candump's own suffix (python-can's LogReader picks its parser by it).
+    let candump = rec_dir.join("imu.log");
     let capture = rec_dir.join("ldv.ldvcap");
     let p = |x: &Path| x.to_string_lossy().into_owned();
     sys.spawn(
@@ -128,6 +129,14 @@ pub fn run(a: &Args) -> Result<()> {
     // play aligned with each other.
     ldvnav::replay::DriveReplay::new(candump, capture, a.speed, Duration::from_millis(500))
         .spawn(&mut sys)?;
+    println!(
+        "   another app can subscribe now, e.g. the ldvnav-client monitor for 20 s (in a second terminal;\n   \
+         the buffer must match the system's):\n     \
+         LDVNAV_IPC_PREFIX={} LDVNAV_IPC_BUFFER={buffer} cargo run --release -p ldvnav-client --example monitor -- 20\n   \
+         (to watch at leisure run the demo slower, e.g. `--speed 5`: {:.0} min)",
+        sys.prefix(),
+        duration_s / 5.0 / 60.0
+    );
     let limit = Duration::from_secs_f64(duration_s / a.speed * 3.0 + 60.0);
     for n in ["imu-can-driver", "ldv-serial-driver"] {
         let st = sys.wait(n, limit)?;

@@ -339,5 +339,13 @@ impl Drop for System {
             let _ = r.join();
         }
         let _ = std::fs::remove_file(&self.notify_path);
+        // The system's processes are gone: its prefix's segment goes too
+        // (kept while another node of the prefix, e.g. a client, is alive).
+        if let Ok(mut s) = driver_common::IpcSettings::from_env("ldvnav-cleanup") {
+            s.prefix = self.prefix.clone();
+            if let Err(e) = driver_common::remove_leftovers(&s) {
+                eprintln!("iceoryx2 leftovers of {}: {e}", self.prefix);
+            }
+        }
     }
 }

@@ -116,7 +116,7 @@ pub fn encode_recording(
         .collect();
     nav_io::write_ldv_csv(&ldv_csv, &rows)?;
     let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
-    let (cd, cap) = (dir.join("imu.candump"), dir.join("ldv.ldvcap"));
+    let (cd, cap) = (dir.join("imu.log"), dir.join("ldv.ldvcap"));
     sys.spawn(
         "enc-imu",
         IMU_DRIVER,
