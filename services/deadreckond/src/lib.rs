@@ -47,10 +47,12 @@ pub struct DrService {
     /// An aligned nav message whose IMU epoch has not been seen yet.
     pending_nav: Option<NavStateMsg>,
     /// Reception time (the drivers' CLOCK_MONOTONIC stamp) of the LDV
-    /// reading behind the last good velocity message, ns: staleness is
-    /// judged on the clock the IMU samples are stamped with, which a fusiond
-    /// restart does not change (its navigation time base does).
+    /// reading behind the last good velocity message, ns.
     last_velocity_rx_ns: Option<u64>,
+    /// IMU time (the sum of the epochs' `dt`) received after that reading,
+    /// s: the velocity's age on the vehicle's clock, whatever the replay
+    /// speed and whatever fusiond's time base (a restart changes it).
+    velocity_age_s: f64,
     /// Raw LDV readings (reception time ns, speed), oldest first by time.
     raw: [Option<(u64, f64)>; RAW],
     /// Whether the raw readings stand in for fusiond's velocity.
@@ -77,6 +79,7 @@ impl DrService {
             last_imu_t_nav_us: None,
             pending_nav: None,
             last_velocity_rx_ns: None,
+            velocity_age_s: 0.0,
             raw: [None; RAW],
             fallback_enabled: true,
             on_raw: false,
@@ -257,7 +260,11 @@ impl DrService {
         match self.dr.as_mut() {
             Some(dr) if good => {
                 dr.push_ldv(v.reading_mps);
-                self.last_velocity_rx_ns = Some(v.source_t_ns);
+                self.last_velocity_rx_ns = Some(
+                    self.last_velocity_rx_ns
+                        .map_or(v.source_t_ns, |t| t.max(v.source_t_ns)),
+                );
+                self.velocity_age_s = 0.0;
                 if self.on_raw {
                     self.on_raw = false;
                     tracing::info!("fusiond's velocity is back: raw LDV fallback off");
@@ -268,8 +275,9 @@ impl DrService {
     }
 
     /// One IMU epoch; returns the dead-reckoned state once started.
-    /// `stale_after_us`: fusiond's velocity counts as stale when the epoch was
-    /// received this long after the reading of the last good velocity message.
+    /// `stale_after_us`: fusiond's velocity counts as stale once this much IMU
+    /// time has been received after the reading of the last good velocity
+    /// message.
     pub fn push_imu(&mut self, s: &ImuSample, stale_after_us: u64) -> Option<DrMsg> {
         self.ring[(s.seq % RING as u64) as usize] = (s.seq, s.device_t_us);
         if let Some(n) = self.pending_nav.filter(|n| n.source_seq == s.seq) {
@@ -295,10 +303,12 @@ impl DrService {
             self.apply_pending_up_to(t_prev);
         }
         self.last_imu_t_nav_us = Some(t_nav_us);
-        // fusiond's velocity stale, on the reception clock?
-        let stale = self
-            .last_velocity_rx_ns
-            .is_none_or(|t| s.t_ns.saturating_sub(t) > stale_after_us.saturating_mul(1000));
+        // fusiond's velocity stale: IMU time received after its reading.
+        if self.last_velocity_rx_ns.is_some_and(|t| s.t_ns > t) {
+            self.velocity_age_s += s.dt_s;
+        }
+        let stale = self.last_velocity_rx_ns.is_none()
+            || self.velocity_age_s > stale_after_us as f64 * 1e-6;
         if stale && self.fallback_enabled && !self.on_raw && self.last_velocity_rx_ns.is_some() {
             self.on_raw = true;
             self.fallbacks += 1;

@@ -20,8 +20,10 @@ use std::collections::VecDeque;
 mod gaps;
 mod ldv;
 mod query;
+mod status;
 use gaps::{LdvWitness, REST_SPEED_MPS};
 use query::add_counters;
+pub use status::StreamCounts;
 
 /// A message to publish (sequence number and publication time still to fill).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -94,6 +96,8 @@ pub struct Fusion {
     pub saved_generation: u64,
     /// The last save failed.
     pub save_failed: bool,
+    /// The previous status report's counts ([`Fusion::report`]).
+    report_memory: status::ReportMemory,
 }
 
 impl Fusion {
@@ -154,6 +158,7 @@ impl Fusion {
             carried: LdvCounters::default(),
             saved_generation: prior.map_or(0, |p| p.generation),
             save_failed: false,
+            report_memory: status::ReportMemory::default(),
             cfg: cfg.clone(),
         })
     }

@@ -11,11 +11,10 @@ use driver_common::{
 };
 use fusiond::config::FusionConfig;
 use fusiond::drain::drain_in_time_order;
-use fusiond::engine::{Fusion, Out};
+use fusiond::engine::{Fusion, Out, StreamCounts};
 use fusiond::persist::{self, Loaded};
 use ldvnav_types::{
     alarms, service, CalibrationMsg, FusionStatus, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
-    SCHEMA_VERSION,
 };
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -146,9 +145,6 @@ fn run(cli: &Cli) -> Result<()> {
     let start = Instant::now();
     let mut last_status = Instant::now();
     let mut last_save = Instant::now();
-    let mut last_counts = (0u64, 0u64);
-    let mut last_dropped = 0u64;
-    let mut last_ldv_late = (0u64, 0u64);
     loop {
         if !wait_once(&ws, &attached, Duration::from_millis(100)) {
             break;
@@ -174,61 +170,26 @@ fn run(cli: &Cli) -> Result<()> {
         if dt >= 1.0 {
             last_status = Instant::now();
             pubs.update_connections();
-            let (si, sl) = (imu.seq(), ldv.seq());
-            let c = engine.counters;
-            let m = engine.merge_counters();
-            let st = engine.state();
-            let dropped = c.invalid
-                + m.imu_late
-                + m.ldv_late
-                + m.duplicates
-                + m.overflow
-                + si.duplicates
-                + sl.duplicates;
-            let mut a = engine.alarms();
-            if file_bad {
-                a |= alarms::CALIBRATION_FILE_BAD;
-            }
-            if dropped > last_dropped {
-                a |= alarms::INPUT_DROPPED;
-            }
-            last_dropped = dropped;
-            // Most readings of the period too late to use: the LDV's clock
-            // or latency is off (docs/services.md, "Time base").
-            let counters = engine.filter_counters();
-            let ldv_late = m.ldv_late + counters.late;
-            let (late_d, got_d) = (
-                ldv_late.saturating_sub(last_ldv_late.0),
-                sl.received.saturating_sub(last_ldv_late.1),
-            );
-            if got_d > 0 && 2 * late_d > got_d {
-                a |= alarms::CLOCK_MISMATCH;
-            }
-            last_ldv_late = (ldv_late, sl.received);
-            let status = FusionStatus {
-                schema: SCHEMA_VERSION,
-                alarms: a,
-                t_ns: monotonic_ns(),
-                phase: fusiond::msgs::phase_code(engine.phase()),
-                imu_rate_hz: (si.received - last_counts.0) as f64 / dt,
-                ldv_rate_hz: (sl.received - last_counts.1) as f64 / dt,
-                imu_received: si.received,
-                ldv_received: sl.received,
-                imu_lost: si.lost,
-                ldv_lost: sl.lost,
-                duplicates: m.duplicates + si.duplicates + sl.duplicates,
-                late: m.imu_late + m.ldv_late + counters.late,
-                invalid: c.invalid + counters.invalid,
-                imu_gaps_bridged: c.bridged,
-                updates: counters.updates,
-                gated: counters.rejected,
-                last_nis: st.map_or(f64::NAN, |s| s.last_nis),
-                mean_nis: engine.take_mean_nis(),
-                publisher_restarts: si.restarts + sl.restarts,
-                ..Default::default()
+            let counts = |t: driver_common::SeqTracker| StreamCounts {
+                received: t.received,
+                lost: t.lost,
+                duplicates: t.duplicates,
+                restarts: t.restarts,
             };
+            let extra = if file_bad {
+                alarms::CALIBRATION_FILE_BAD
+            } else {
+                0
+            };
+            let status = engine.report(
+                counts(imu.seq()),
+                counts(ldv.seq()),
+                dt,
+                monotonic_ns(),
+                extra,
+            );
+            let a = status.alarms;
             pubs.status.publish(|seq| FusionStatus { seq, ..status })?;
-            last_counts = (si.received, sl.received);
             sd.status(&format!(
                 "phase {} imu {:.0} Hz ldv {:.0} Hz updates {} alarms {:#x}",
                 status.phase, status.imu_rate_hz, status.ldv_rate_hz, status.updates, a

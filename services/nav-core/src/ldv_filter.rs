@@ -341,10 +341,21 @@ impl LdvFilter {
         ]
     }
 
-    /// Full covariance at the latest epoch (completes a waiting propagation).
-    pub fn covariance(&mut self) -> &PMat {
-        self.complete_propagation();
+    /// Full covariance as of the last completed propagation. Reading it
+    /// changes nothing: an epoch that waits for the second of its pair
+    /// (L.11p) is not in it yet, so it may be one IMU epoch old. [`flush`]
+    /// propagates that epoch now.
+    ///
+    /// [`flush`]: LdvFilter::flush
+    pub fn covariance(&self) -> &PMat {
         &self.kf.p
+    }
+
+    /// Propagate an epoch that waits for its pair now, eq. (L.11''), so that
+    /// [`LdvFilter::covariance`] is at the latest epoch. This is a choice
+    /// of the caller: later results equal those without it only to rounding.
+    pub fn flush(&mut self) {
+        self.complete_propagation();
     }
 
     /// Covariance of the 8 calibration states, with the forward

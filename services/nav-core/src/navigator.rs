@@ -275,11 +275,22 @@ impl Navigator {
         }
     }
 
-    /// The full covariance at the latest epoch (None during alignment).
-    /// Takes `&mut`: it completes a covariance propagation that waits for
-    /// the second epoch of its pair ([`LdvFilter::propagate`]).
-    pub fn covariance(&mut self) -> Option<&crate::ldv_filter::PMat> {
-        self.aided.as_mut().map(|a| a.filt.covariance())
+    /// The full covariance (None during alignment), as of the last
+    /// completed propagation: at most one IMU epoch old while an epoch waits
+    /// for the second of its pair ([`LdvFilter::propagate`]). Reading it
+    /// never changes later results; [`Navigator::flush_covariance`] brings it
+    /// to the latest epoch.
+    pub fn covariance(&self) -> Option<&crate::ldv_filter::PMat> {
+        self.aided.as_ref().map(|a| a.filt.covariance())
+    }
+
+    /// Propagate a covariance epoch that waits for its pair now
+    /// ([`LdvFilter::flush`]); later results then equal those without it
+    /// only to rounding.
+    pub fn flush_covariance(&mut self) {
+        if let Some(a) = self.aided.as_mut() {
+            a.filt.flush();
+        }
     }
 
     /// IMU samples rejected by the input rule.

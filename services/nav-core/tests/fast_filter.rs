@@ -46,8 +46,8 @@ fn structured_propagation_matches_dense_over_a_drive() {
         p15[(i, i)] = s * s;
     }
     let mut dense = LdvFilter::new(&p15, LdvFilterConfig::default());
-    // Read every epoch: each epoch propagated alone (L.11''); read every
-    // 101st: epochs in pairs (L.11p), a lone one before each odd read.
+    // Flushed every epoch: each epoch propagated alone (L.11''); every
+    // 101st: epochs in pairs (L.11p), a lone one before each odd flush.
     let mut single = dense.clone();
     let mut paired = dense.clone();
     let (mut worst_phi, mut worst_single, mut worst_paired) = (0.0f64, 0.0f64, 0.0f64);
@@ -66,10 +66,12 @@ fn structured_propagation_matches_dense_over_a_drive() {
         worst_phi = worst_phi.max((phi_s - phi).norm() / phi.norm());
         dense.propagate_dense(&phi, &qd);
         single.propagate(&g, inc.dt_s);
+        single.flush();
         paired.propagate(&g, inc.dt_s);
         let p_dense = *dense.covariance();
         worst_single = worst_single.max(rel(single.covariance(), &p_dense));
         if k % 101 == 100 {
+            paired.flush();
             let p = paired.covariance();
             assert_eq!(*p, p.transpose(), "epoch {k}: not exactly symmetric");
             worst_paired = worst_paired.max(rel(p, &p_dense));
@@ -155,4 +157,30 @@ fn switched_off_states_are_skipped_without_changing_anything() {
         assert_eq!(pf, pp);
         assert!(pp.rows(lead, idx::N - lead).iter().all(|&x| x == 0.0));
     }
+}
+
+/// Reading the covariance (or any state) never changes later results: a
+/// navigator read at every epoch ends bit-identical to one never read.
+#[test]
+fn reading_the_covariance_changes_nothing() {
+    let rec = simulate(&drives::short_drive(60.0, 30.0), &SimConfig::paper(5));
+    let mut quiet = nav_sim::replay::navigator(&rec, 60.0);
+    let mut read = nav_sim::replay::navigator(&rec, 60.0);
+    nav_sim::replay::replay(&rec, &mut quiet, |_, _| {});
+    let mut trace = 0.0;
+    let mut reads = 0u32;
+    nav_sim::replay::replay(&rec, &mut read, |_, n| {
+        if let Some(p) = n.covariance() {
+            trace += p.trace();
+            reads += 1;
+        }
+        let _ = n.state();
+    });
+    assert!(reads > 10_000 && trace.is_finite());
+    let (a, b) = (quiet.state(), read.state());
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    assert_eq!(
+        quiet.covariance().copied(),
+        read.covariance().copied()
+    );
 }

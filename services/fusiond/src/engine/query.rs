@@ -1,6 +1,5 @@
 //! What the engine tells its shell: state, counters, alarms (read-only
-//! views of `Fusion`, apart from the NIS mean that resets on reading and the
-//! covariance, which completes a waiting propagation step).
+//! views of `Fusion`, apart from the NIS mean that resets on reading).
 use super::Fusion;
 use crate::timeguard::GuardCounters;
 use ldvnav_types::alarms;
@@ -29,10 +28,10 @@ impl Fusion {
         (self.imu_guard.counters, self.ldv_guard.counters)
     }
 
-    /// The full error-state covariance at the latest epoch, while a filter
-    /// runs (`&mut`: see `Navigator::covariance`).
-    pub fn covariance(&mut self) -> Option<&nav_core::ldv_filter::PMat> {
-        self.nav.as_mut().and_then(|n| n.covariance())
+    /// The full error-state covariance while a filter runs, as of its last
+    /// completed propagation (reading it changes nothing: `Navigator::covariance`).
+    pub fn covariance(&self) -> Option<&nav_core::ldv_filter::PMat> {
+        self.nav.as_ref().and_then(|n| n.covariance())
     }
 
     /// Phase for the status message.
@@ -50,8 +49,8 @@ impl Fusion {
         self.merger.counters
     }
 
-    /// Alarms active now (the input-dropped and clock bits are the shell's,
-    /// from counter changes over its report period).
+    /// Alarms active now (the input-dropped and clock bits are judged over
+    /// a report period: [`Fusion::report`]).
     pub fn alarms(&self) -> u32 {
         let mut a = 0;
         if self.imu_lost {
