@@ -11,14 +11,16 @@
 //! comes back. Pure: the process feeds it messages.
 #![forbid(unsafe_code)]
 use ldvnav_types::{
-    dr_flags, imu_flags, ldv_flags, nav_flags, velocity_flags, CalibrationMsg, DrMsg, ImuSample,
-    LdvSample, NavStateMsg, VelocityMsg, SCHEMA_VERSION,
+    dr_flags, imu_flags, nav_flags, velocity_flags, CalibrationMsg, DrMsg, ImuSample, NavStateMsg,
+    VelocityMsg, SCHEMA_VERSION,
 };
 use nav_core::calib::LdvCalibration;
 use nav_core::dr::{DeadReckoner, DrVariant};
 use nav_core::ldv_meas::MeasOptions;
 use nav_core::rotation::{euler_from_c_nb, q_nb_from_euler, Euler};
 use nav_core::{Geodetic, ImuIncrement, NavState, Vec3};
+
+mod raw;
 
 /// Samples of recent IMU device times kept to place fusiond's epochs.
 const RING: usize = 512;
@@ -86,55 +88,6 @@ impl DrService {
             skipped: 0,
             raw_used: 0,
             fallbacks: 0,
-        }
-    }
-
-    /// Without the raw-LDV fallback: the last good reading is held while
-    /// fusiond's velocity is stale (the comparison of the fallback's test).
-    pub fn without_raw_fallback(mut self) -> Self {
-        self.fallback_enabled = false;
-        self
-    }
-
-    /// A raw reading of the LDV driver (`ldvnav/ldv`). Used only while
-    /// fusiond's velocity is stale, in reception order among the IMU epochs.
-    pub fn push_raw_ldv(&mut self, l: &LdvSample) {
-        let ok = l.flags & ldv_flags::VALID != 0
-            && l.flags & ldv_flags::LOW_SIGNAL == 0
-            && l.speed_mps.is_finite()
-            && l.speed_mps.abs() < 100.0;
-        if !ok || !self.fallback_enabled {
-            return;
-        }
-        if self.raw.iter().all(Option::is_some) {
-            // Full: the oldest goes (applied if the fallback is on).
-            self.apply_raw_up_to(self.oldest_raw_t().unwrap_or(0));
-        }
-        if let Some(slot) = self.raw.iter_mut().find(|r| r.is_none()) {
-            *slot = Some((l.t_ns, l.speed_mps));
-        }
-    }
-
-    fn oldest_raw_t(&self) -> Option<u64> {
-        self.raw.iter().flatten().map(|r| r.0).min()
-    }
-
-    /// Take the raw readings received up to `t_ns`, oldest first; applied
-    /// while on the fallback, dropped otherwise.
-    fn apply_raw_up_to(&mut self, t_ns: u64) {
-        loop {
-            let next = (0..RAW)
-                .filter(|&i| self.raw[i].is_some_and(|r| r.0 <= t_ns))
-                .min_by_key(|&i| self.raw[i].map_or(u64::MAX, |r| r.0));
-            let Some((_, speed)) = next.and_then(|i| self.raw[i].take()) else {
-                return;
-            };
-            if self.on_raw {
-                if let Some(dr) = self.dr.as_mut() {
-                    dr.push_ldv(speed);
-                    self.raw_used += 1;
-                }
-            }
         }
     }
 

@@ -179,8 +179,5 @@ fn reading_the_covariance_changes_nothing() {
     assert!(reads > 10_000 && trace.is_finite());
     let (a, b) = (quiet.state(), read.state());
     assert_eq!(format!("{a:?}"), format!("{b:?}"));
-    assert_eq!(
-        quiet.covariance().copied(),
-        read.covariance().copied()
-    );
+    assert_eq!(quiet.covariance().copied(), read.covariance().copied());
 }
