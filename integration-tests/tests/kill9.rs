@@ -11,7 +11,7 @@
 // Parameters are compared across parallel arrays (estimate, sigma, truth) by index.
 #![allow(clippy::needless_range_loop)]
 mod common;
-use driver_common::{census, IpcSettings};
+use ldvnav_ipc::{census, IpcSettings};
 use ldvnav_log::Record;
 use ldvnav_types::{alarms, calibration_flags, dr_flags, nav_flags};
 use nav_sim::profile::ProfileBuilder;
@@ -74,14 +74,14 @@ fn every_process_killed_and_restarted_mid_drive() {
         prefix: sys.prefix().to_string(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     };
     let mut kill_ns = Vec::new();
     let mut step = |sys: &mut ldvnav::pipeline::System, name: &str, (kill, back): (f64, f64)| {
         std::thread::sleep(r.until(kill));
         let before = census(&ipc).unwrap();
         sys.kill9(name).unwrap();
-        kill_ns.push((name.to_string(), driver_common::monotonic_ns()));
+        kill_ns.push((name.to_string(), ldvnav_ipc::monotonic_ns()));
         let dead = census(&ipc).unwrap();
         std::thread::sleep(r.until(back));
         match name {

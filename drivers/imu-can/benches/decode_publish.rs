@@ -2,10 +2,10 @@
 //! classic frames; and that plus the zero-copy iceoryx2 publish with event
 //! notification to one connected subscriber that receives it.
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
-use driver_common::{node, subscriber, EventPublisher, IpcSettings};
 use imu_can::proto::ImuRecord;
 use imu_can::{CanIds, Reassembler};
-use ldvnav_types::{service, ImuSample, SCHEMA_VERSION};
+use ldvnav_ipc::{node, subscriber, EventPublisher, IpcSettings};
+use ldvnav_types::{ImuSample, SCHEMA_VERSION};
 
 fn bench(c: &mut Criterion) {
     let ids = CanIds::default();
@@ -31,11 +31,11 @@ fn bench(c: &mut Criterion) {
         prefix: "ldvb_imu_".into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     };
     let nd = node(&s).unwrap();
-    let sub = subscriber::<ImuSample>(&nd, service::IMU).unwrap();
-    let mut publ = EventPublisher::<ImuSample>::new(&nd, service::IMU, service::IMU_EVENT).unwrap();
+    let sub = subscriber::<ImuSample>(&nd, ldvnav_types::service::IMU).unwrap();
+    let mut publ = EventPublisher::<ImuSample>::open(&nd).unwrap();
     g.bench_function("decode+publish+receive", |b| {
         b.iter(|| {
             let mut r = Reassembler::new(ids);

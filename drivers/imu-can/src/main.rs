@@ -4,12 +4,12 @@
 #![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
-use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};
 use imu_can::candump::{FrameKind, RxFrame};
 use imu_can::live::LiveCan;
 use imu_can::source::{FrameSource, Replay, SourceEvent};
 use imu_can::{CanIds, ImuRecord, Reassembler};
-use ldvnav_types::{driver_kind, imu_flags, service, DriverStatus, ImuSample, SCHEMA_VERSION};
+use ldvnav_ipc::{monotonic_ns, node, EventPublisher, IpcSettings};
+use ldvnav_types::{driver_kind, imu_flags, DriverStatus, ImuSample, SCHEMA_VERSION};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -282,8 +282,8 @@ fn run(a: &RunArgs) -> Result<()> {
             classic_base: cfg.classic_base_id,
             fd: cfg.fd_id,
         }),
-        imu: EventPublisher::new(&node, service::IMU, service::IMU_EVENT)?,
-        status: EventPublisher::new(&node, service::DRIVER_STATUS, service::DRIVER_STATUS_EVENT)?,
+        imu: EventPublisher::open(&node)?,
+        status: EventPublisher::open(&node)?,
         dt_s: 1.0 / cfg.sample_rate_hz,
         device_epoch_us: 0,
         last_device_us: None,
@@ -317,7 +317,7 @@ fn run(a: &RunArgs) -> Result<()> {
     };
     sh.live_times = src.live_times();
     let mut polls = 0u64;
-    let mut sd = driver_common::SystemdNotifier::new();
+    let mut sd = ldvnav_daemon::SystemdNotifier::new();
     sd.ready();
     loop {
         match src.poll() {
@@ -363,7 +363,7 @@ fn run(a: &RunArgs) -> Result<()> {
 }
 
 fn main() -> Result<()> {
-    driver_common::init_logging();
+    ldvnav_daemon::init_logging();
     match Cli::parse().cmd {
         Cmd::Run(a) => run(&a),
         Cmd::Encode(a) => encode(&a),

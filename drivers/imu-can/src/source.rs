@@ -4,7 +4,8 @@
 //! it, for as long as the source says.
 use crate::candump::{LogReader, RxFrame};
 use crate::live::LiveCan;
-use driver_common::{monotonic_ns, Due, ReplayPace};
+use driver_common::{Due, ReplayPace};
+use ldvnav_ipc::monotonic_ns;
 use std::time::Duration;
 
 /// What a poll yields.

@@ -3,7 +3,7 @@
 //! `--speed 0` waits for a slow subscriber and it receives every sample;
 //! with the default safe-overflow QoS the same slow subscriber loses its
 //! oldest samples (counted as sequence gaps) and the driver never waits.
-use driver_common::{node, subscriber, IpcSettings};
+use ldvnav_ipc::{node, subscriber, IpcSettings};
 use ldvnav_types::{service, ImuSample};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -42,7 +42,7 @@ fn slow_subscriber(log: &std::path::Path, backpressure: bool) -> (usize, u64, Du
         prefix: prefix.clone(),
         root: None,
         backpressure,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

@@ -2,7 +2,7 @@
 //! encoder from an IMU CSV) and publishes over iceoryx2; this test process
 //! subscribes and must receive every sample, in order, counted by sequence
 //! number, with the CSV's values to the protocol's LSB.
-use driver_common::{node, subscriber, IpcSettings};
+use ldvnav_ipc::{node, subscriber, IpcSettings};
 use ldvnav_types::{imu_flags, service, ImuSample, SCHEMA_VERSION};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -52,7 +52,7 @@ fn driver_process_publishes_every_sample_in_order() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();

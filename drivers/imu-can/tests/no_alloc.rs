@@ -2,10 +2,10 @@
 //! CAN reassembly + decode + zero-copy publish (with event notification) to a
 //! connected subscriber, and the subscriber's receive. A counting global
 //! allocator (per thread) sees every allocation.
-use driver_common::{node, subscriber, EventPublisher, IpcSettings};
 use imu_can::proto::ImuRecord;
 use imu_can::{CanIds, Reassembler};
-use ldvnav_types::{service, ImuSample, SCHEMA_VERSION};
+use ldvnav_ipc::{node, subscriber, EventPublisher, IpcSettings};
+use ldvnav_types::{ImuSample, SCHEMA_VERSION};
 
 #[global_allocator]
 static GLOBAL: count_alloc::Counting = count_alloc::Counting;
@@ -21,11 +21,11 @@ fn decode_publish_receive_allocate_nothing_per_sample() {
         prefix: "ldvt_imu_alloc_".into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     };
     let n = node(&s).unwrap();
-    let sub = subscriber::<ImuSample>(&n, service::IMU).unwrap();
-    let mut publ = EventPublisher::<ImuSample>::new(&n, service::IMU, service::IMU_EVENT).unwrap();
+    let sub = subscriber::<ImuSample>(&n, ldvnav_types::service::IMU).unwrap();
+    let mut publ = EventPublisher::<ImuSample>::open(&n).unwrap();
     let ids = CanIds::default();
     let mut r = Reassembler::new(ids);
     let frames: Vec<[[u8; 8]; 5]> = (0..5000u16)
@@ -39,7 +39,7 @@ fn decode_publish_receive_allocate_nothing_per_sample() {
                     schema: SCHEMA_VERSION,
                     flags: 1,
                     seq,
-                    t_ns: driver_common::monotonic_ns(),
+                    t_ns: ldvnav_ipc::monotonic_ns(),
                     device_t_us: u64::from(d.rec.device_t_us),
                     device_counter: u32::from(d.rec.counter),
                     reserved: 0,

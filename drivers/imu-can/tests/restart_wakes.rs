@@ -1,8 +1,8 @@
 //! A driver restarted after `kill -9` must wake the subscribers that were
 //! listening before it: its new notifier has to reach their existing
 //! listeners (else they only see its samples on their own timeouts).
-use driver_common::{attach, node, wait_once, waitset, EventSubscriber, IpcSettings, Wakeable};
-use ldvnav_types::{service, ImuSample};
+use ldvnav_ipc::{attach, node, wait_once, waitset, EventSubscriber, IpcSettings, Wakeable};
+use ldvnav_types::ImuSample;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
@@ -62,10 +62,10 @@ fn a_restarted_driver_wakes_the_existing_listeners() {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
-    let sub = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT).unwrap();
+    let sub = EventSubscriber::<ImuSample>::open(&me).unwrap();
     let ws = waitset().unwrap();
     let g = attach(&ws, &sub).unwrap();
     let att: [(&_, &dyn Wakeable); 1] = [(&g, &sub)];

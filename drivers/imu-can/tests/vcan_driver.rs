@@ -4,7 +4,7 @@
 //! process subscribes and must get every sample in order. Runs inside the
 //! QEMU VM of `.ci/run` (`LDVNAV_REQUIRE_VCAN=1`); elsewhere it prints
 //! SKIPPED with the reason.
-use driver_common::{node, subscriber, IpcSettings};
+use ldvnav_ipc::{node, subscriber, IpcSettings};
 use ldvnav_types::{service, ImuSample};
 use std::io::Write;
 use std::process::Command;
@@ -61,7 +61,7 @@ fn driver_process_reads_canplayer_on_vcan() {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<ImuSample>(&me, service::IMU).unwrap();
@@ -99,7 +99,7 @@ fn driver_process_reads_canplayer_on_vcan() {
         .all(|(k, s)| s.seq == k as u64 && s.device_counter == k as u32));
     assert!(st.success(), "driver must exit cleanly on SIGTERM");
     // Kernel receive timestamps converted to CLOCK_MONOTONIC: recent, ordered.
-    let now = driver_common::monotonic_ns();
+    let now = ldvnav_ipc::monotonic_ns();
     let last = got.last().unwrap().t_ns;
     println!(
         "last sample received {:.3} s ago (monotonic)",

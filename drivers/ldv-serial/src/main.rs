@@ -4,12 +4,12 @@
 #![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
-use driver_common::{monotonic_ns, node, EventPublisher, IpcSettings};
 use ldv_serial::capture::{CaptureReader, CaptureWriter};
 use ldv_serial::proto::status;
 use ldv_serial::source::{ByteEvent, ByteSource, CaptureReplay, SerialLive};
 use ldv_serial::{Framer, LdvFrame};
-use ldvnav_types::{driver_kind, ldv_flags, service, DriverStatus, LdvSample, SCHEMA_VERSION};
+use ldvnav_ipc::{monotonic_ns, node, EventPublisher, IpcSettings};
+use ldvnav_types::{driver_kind, ldv_flags, DriverStatus, LdvSample, SCHEMA_VERSION};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -225,8 +225,8 @@ fn run(a: &RunArgs) -> Result<()> {
     let node = node(&IpcSettings::from_env("ldv-serial-driver")?)?;
     let mut sh = Shell {
         framer: Framer::new(),
-        ldv: EventPublisher::new(&node, service::LDV, service::LDV_EVENT)?,
-        status: EventPublisher::new(&node, service::DRIVER_STATUS, service::DRIVER_STATUS_EVENT)?,
+        ldv: EventPublisher::open(&node)?,
+        status: EventPublisher::open(&node)?,
         epoch_us: 0,
         last_dev: None,
         link_errors: 0,
@@ -267,7 +267,7 @@ fn run(a: &RunArgs) -> Result<()> {
     };
     let mut buf = vec![0u8; 4096];
     let mut polls = 0u64;
-    let mut sd = driver_common::SystemdNotifier::new();
+    let mut sd = ldvnav_daemon::SystemdNotifier::new();
     sd.ready();
     loop {
         match src.poll(&mut buf) {
@@ -323,7 +323,7 @@ fn run(a: &RunArgs) -> Result<()> {
 }
 
 fn main() -> Result<()> {
-    driver_common::init_logging();
+    ldvnav_daemon::init_logging();
     match Cli::parse().cmd {
         Cmd::Run(a) => run(&a),
         Cmd::Encode(a) => encode(&a),

@@ -1,7 +1,8 @@
 //! The one source trait of the LDV driver, with its live (serial port) and
 //! replay (capture file) implementations; the driver's single loop polls it.
 use crate::capture::CaptureReader;
-use driver_common::{monotonic_ns, Due, ReplayPace};
+use driver_common::{Due, ReplayPace};
+use ldvnav_ipc::monotonic_ns;
 use std::io::Read;
 use std::time::Duration;
 

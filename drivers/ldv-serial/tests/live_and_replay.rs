@@ -3,10 +3,10 @@
 //! and a corrupted frame mixed in); (2) replaying a capture. A subscriber in
 //! this process checks every frame arrives, in order, with the capture's
 //! values; SIGTERM ends the driver cleanly.
-use driver_common::{node, subscriber, IpcSettings};
 use ldv_serial::capture::{CaptureReader, CaptureWriter};
 use ldv_serial::proto::status;
 use ldv_serial::LdvFrame;
+use ldvnav_ipc::{node, subscriber, IpcSettings};
 use ldvnav_types::{ldv_flags, service, LdvSample};
 use nix::sys::signal::{kill, Signal};
 use nix::unistd::Pid;
@@ -83,7 +83,7 @@ fn live_serial_port_through_a_pty() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();
@@ -142,7 +142,7 @@ fn replay_of_a_capture() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
     let sub = subscriber::<LdvSample>(&me, service::LDV).unwrap();

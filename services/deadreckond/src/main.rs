@@ -7,13 +7,12 @@
 use anyhow::{Context, Result};
 use clap::Parser;
 use deadreckond::DrService;
-use driver_common::{
-    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber,
-    IpcSettings, SystemdNotifier, Wakeable,
+use ldvnav_daemon::{init_logging, SystemdNotifier};
+use ldvnav_ipc::{
+    attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
+    Wakeable,
 };
-use ldvnav_types::{
-    service, CalibrationMsg, DrMsg, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
-};
+use ldvnav_types::{CalibrationMsg, DrMsg, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -54,18 +53,13 @@ fn run(cli: &Cli) -> Result<()> {
     // Woken by fusiond's velocity (100 Hz) and calibration only; the IMU
     // and nav streams are drained at each wake-up without listeners of
     // their own (a third of the wake-ups; docs/services.md).
-    let imu = EventSubscriber::<ImuSample>::polling(&node, service::IMU)?;
-    let vel =
-        EventSubscriber::<VelocityMsg>::new(&node, service::VELOCITY, service::VELOCITY_EVENT)?;
-    let cal = EventSubscriber::<CalibrationMsg>::new(
-        &node,
-        service::CALIBRATION,
-        service::CALIBRATION_EVENT,
-    )?;
-    let nav = EventSubscriber::<NavStateMsg>::polling(&node, service::NAV)?;
+    let imu = EventSubscriber::<ImuSample>::open_polling(&node)?;
+    let vel = EventSubscriber::<VelocityMsg>::open(&node)?;
+    let cal = EventSubscriber::<CalibrationMsg>::open(&node)?;
+    let nav = EventSubscriber::<NavStateMsg>::open_polling(&node)?;
     // The raw LDV, for the fallback while fusiond's velocity is stale.
-    let ldv = EventSubscriber::<LdvSample>::polling(&node, service::LDV)?;
-    let mut out = EventPublisher::<DrMsg>::new(&node, service::DR, service::DR_EVENT)?;
+    let ldv = EventSubscriber::<LdvSample>::open_polling(&node)?;
+    let mut out = EventPublisher::<DrMsg>::open(&node)?;
     let ws = waitset()?;
     let guards = [attach(&ws, &vel)?, attach(&ws, &cal)?];
     let attached: [(&_, &dyn Wakeable); 2] = [(&guards[0], &vel), (&guards[1], &cal)];

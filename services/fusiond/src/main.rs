@@ -5,16 +5,17 @@
 #![forbid(unsafe_code)]
 use anyhow::{Context, Result};
 use clap::Parser;
-use driver_common::{
-    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber,
-    IpcSettings, SystemdNotifier, Wakeable,
-};
 use fusiond::config::FusionConfig;
 use fusiond::drain::drain_in_time_order;
 use fusiond::engine::{Fusion, Out, StreamCounts};
 use fusiond::persist::{self, Loaded};
+use ldvnav_daemon::{init_logging, SystemdNotifier};
+use ldvnav_ipc::{
+    attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
+    Wakeable,
+};
 use ldvnav_types::{
-    alarms, service, CalibrationMsg, FusionStatus, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
+    alarms, CalibrationMsg, FusionStatus, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
 };
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -127,13 +128,13 @@ fn run(cli: &Cli) -> Result<()> {
     let mut engine = Fusion::new(&cfg, prior.map(|c| &**c))?;
 
     let node = node(&IpcSettings::from_env("fusiond")?)?;
-    let imu = EventSubscriber::<ImuSample>::new(&node, service::IMU, service::IMU_EVENT)?;
-    let ldv = EventSubscriber::<LdvSample>::new(&node, service::LDV, service::LDV_EVENT)?;
+    let imu = EventSubscriber::<ImuSample>::open(&node)?;
+    let ldv = EventSubscriber::<LdvSample>::open(&node)?;
     let mut pubs = Publishers {
-        nav: EventPublisher::new(&node, service::NAV, service::NAV_EVENT)?,
-        vel: EventPublisher::new(&node, service::VELOCITY, service::VELOCITY_EVENT)?,
-        cal: EventPublisher::new(&node, service::CALIBRATION, service::CALIBRATION_EVENT)?,
-        status: EventPublisher::new(&node, service::STATUS, service::STATUS_EVENT)?,
+        nav: EventPublisher::open(&node)?,
+        vel: EventPublisher::open(&node)?,
+        cal: EventPublisher::open(&node)?,
+        status: EventPublisher::open(&node)?,
     };
     let ws = waitset()?;
     let (g_imu, g_ldv) = (attach(&ws, &imu)?, attach(&ws, &ldv)?);
@@ -170,7 +171,7 @@ fn run(cli: &Cli) -> Result<()> {
         if dt >= 1.0 {
             last_status = Instant::now();
             pubs.update_connections();
-            let counts = |t: driver_common::SeqTracker| StreamCounts {
+            let counts = |t: ldvnav_ipc::SeqTracker| StreamCounts {
                 received: t.received,
                 lost: t.lost,
                 duplicates: t.duplicates,

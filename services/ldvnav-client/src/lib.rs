@@ -12,12 +12,9 @@
 //! Subscriptions count lost samples from gaps in the publishers' sequence
 //! numbers (a slow reader loses its oldest samples; it never blocks a publisher).
 #![forbid(unsafe_code)]
-use driver_common::{node, EventSubscriber, IpcError, IpcSettings, Sequenced};
-use iceoryx2::prelude::{ipc, Node, ZeroCopySend};
-use ldvnav_types::{
-    service, CalibrationMsg, DrMsg, DriverStatus, FusionStatus, ImuSample, LdvSample, NavStateMsg,
-    VelocityMsg,
-};
+use iceoryx2::prelude::{ipc, Node};
+pub use ldvnav_ipc::Message;
+use ldvnav_ipc::{node, EventSubscriber, IpcError, IpcSettings};
 use thiserror::Error;
 
 /// The one error type of the client.
@@ -27,33 +24,6 @@ pub enum ClientError {
     #[error(transparent)]
     Ipc(#[from] IpcError),
 }
-
-/// A message type with its service.
-pub trait Message: Copy + std::fmt::Debug + ZeroCopySend + Sequenced + 'static {
-    /// Its service name.
-    const SERVICE: &'static str;
-    /// Its wake-up event service.
-    const EVENT: &'static str;
-}
-
-macro_rules! message {
-    ($($t:ty => $s:expr, $e:expr);* $(;)?) => {$(
-        impl Message for $t {
-            const SERVICE: &'static str = $s;
-            const EVENT: &'static str = $e;
-        }
-    )*};
-}
-message!(
-    ImuSample => service::IMU, service::IMU_EVENT;
-    LdvSample => service::LDV, service::LDV_EVENT;
-    DriverStatus => service::DRIVER_STATUS, service::DRIVER_STATUS_EVENT;
-    VelocityMsg => service::VELOCITY, service::VELOCITY_EVENT;
-    NavStateMsg => service::NAV, service::NAV_EVENT;
-    CalibrationMsg => service::CALIBRATION, service::CALIBRATION_EVENT;
-    FusionStatus => service::STATUS, service::STATUS_EVENT;
-    DrMsg => service::DR, service::DR_EVENT;
-);
 
 /// A connection to the system (its iceoryx2 prefix from `LDVNAV_IPC_PREFIX`).
 pub struct Client {
@@ -76,7 +46,7 @@ impl Client {
     /// Subscribe to `T`'s service (and its wake-up event).
     pub fn subscribe<T: Message>(&self) -> Result<Subscription<T>, ClientError> {
         Ok(Subscription {
-            sub: EventSubscriber::new(&self.node, T::SERVICE, T::EVENT)?,
+            sub: EventSubscriber::open(&self.node)?,
             latest: None,
         })
     }
@@ -124,7 +94,7 @@ impl<T: Message> Subscription<T> {
 
     /// The underlying subscriber, to attach to a WaitSet
     /// (`driver_common::{waitset, attach, wait_once}`) instead of polling.
-    pub fn waker(&self) -> &dyn driver_common::Wakeable {
+    pub fn waker(&self) -> &dyn ldvnav_ipc::Wakeable {
         &self.sub
     }
 }

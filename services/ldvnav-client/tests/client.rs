@@ -1,7 +1,7 @@
 //! The client counts losses from sequence gaps and `latest` returns the newest.
-use driver_common::{EventPublisher, IpcSettings, SUBSCRIBER_BUFFER};
 use ldvnav_client::Client;
-use ldvnav_types::{service, LdvSample, SCHEMA_VERSION};
+use ldvnav_ipc::{EventPublisher, IpcSettings, SUBSCRIBER_BUFFER};
+use ldvnav_types::{LdvSample, SCHEMA_VERSION};
 
 fn sample(seq: u64) -> LdvSample {
     LdvSample {
@@ -23,19 +23,19 @@ fn subscribe_latest_and_losses() {
         prefix: "ldvt_client_".into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     };
     let client = Client::with_settings(&s).unwrap();
     let mut sub = client.subscribe::<LdvSample>().unwrap();
-    let pn = driver_common::node(&IpcSettings {
+    let pn = ldvnav_ipc::node(&IpcSettings {
         node_name: "client-test-pub".into(),
         prefix: "ldvt_client_".into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
-    let mut publ = EventPublisher::<LdvSample>::new(&pn, service::LDV, service::LDV_EVENT).unwrap();
+    let mut publ = EventPublisher::<LdvSample>::open(&pn).unwrap();
     for _ in 0..10 {
         publ.publish(sample).unwrap();
     }

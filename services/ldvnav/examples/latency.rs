@@ -9,12 +9,12 @@
 //! p99, max per path.
 //! `cargo run --release -p ldvnav --example latency [-- SECONDS]` (default 510:
 //! a 60 s stand then 450 s straight, 102 000 IMU samples).
-use driver_common::{
+use ldvnav::replay::DriveReplay;
+use ldvnav_ipc::{
     attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
     Wakeable,
 };
-use ldvnav::replay::DriveReplay;
-use ldvnav_types::{service, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
+use ldvnav_types::{ImuSample, LdvSample, NavStateMsg, VelocityMsg};
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Duration;
 
@@ -47,9 +47,9 @@ fn relay(prefix: &str) -> anyhow::Result<()> {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })?;
-    let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
+    let imu = EventSubscriber::<ImuSample>::open(&me)?;
     let mut out = EventPublisher::<ImuSample>::new(&me, RELAY, RELAY_EVENT)?;
     let ws = waitset()?;
     let g = attach(&ws, &imu)?;
@@ -97,12 +97,12 @@ fn main() -> anyhow::Result<()> {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })?;
-    let imu = EventSubscriber::<ImuSample>::new(&me, service::IMU, service::IMU_EVENT)?;
-    let ldv = EventSubscriber::<LdvSample>::new(&me, service::LDV, service::LDV_EVENT)?;
-    let nav = EventSubscriber::<NavStateMsg>::new(&me, service::NAV, service::NAV_EVENT)?;
-    let vel = EventSubscriber::<VelocityMsg>::new(&me, service::VELOCITY, service::VELOCITY_EVENT)?;
+    let imu = EventSubscriber::<ImuSample>::open(&me)?;
+    let ldv = EventSubscriber::<LdvSample>::open(&me)?;
+    let nav = EventSubscriber::<NavStateMsg>::open(&me)?;
+    let vel = EventSubscriber::<VelocityMsg>::open(&me)?;
     let rel = EventSubscriber::<ImuSample>::new(&me, RELAY, RELAY_EVENT)?;
     let mut relay_proc = std::process::Command::new(std::env::current_exe()?)
         .args(["--relay", &prefix])

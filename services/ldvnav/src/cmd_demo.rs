@@ -54,8 +54,8 @@ const REPLAY_STALL_S: f64 = 0.5;
 pub fn replay_buffer(speed: f64, imu_hz: f64) -> usize {
     let want = (REPLAY_STALL_S * imu_hz * speed).ceil() as usize;
     want.clamp(
-        driver_common::SUBSCRIBER_BUFFER,
-        *driver_common::BUFFER_RANGE.end(),
+        ldvnav_ipc::SUBSCRIBER_BUFFER,
+        *ldvnav_ipc::BUFFER_RANGE.end(),
     )
 }
 

@@ -341,9 +341,9 @@ impl Drop for System {
         let _ = std::fs::remove_file(&self.notify_path);
         // The system's processes are gone: its prefix's segment goes too
         // (kept while another node of the prefix, e.g. a client, is alive).
-        if let Ok(mut s) = driver_common::IpcSettings::from_env("ldvnav-cleanup") {
+        if let Ok(mut s) = ldvnav_ipc::IpcSettings::from_env("ldvnav-cleanup") {
             s.prefix = self.prefix.clone();
-            if let Err(e) = driver_common::remove_leftovers(&s) {
+            if let Err(e) = ldvnav_ipc::remove_leftovers(&s) {
                 eprintln!("iceoryx2 leftovers of {}: {e}", self.prefix);
             }
         }

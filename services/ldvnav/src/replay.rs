@@ -33,13 +33,13 @@ impl DriveReplay {
             candump,
             capture,
             speed,
-            origin_ns: driver_common::monotonic_ns() + lead.as_nanos() as u64,
+            origin_ns: ldvnav_ipc::monotonic_ns() + lead.as_nanos() as u64,
         }
     }
 
     /// Drive time now, s (negative before the origin).
     pub fn drive_time_s(&self) -> f64 {
-        self.drive_time_at(driver_common::monotonic_ns())
+        self.drive_time_at(ldvnav_ipc::monotonic_ns())
     }
 
     /// Drive time at CLOCK_MONOTONIC `t_ns`, s.

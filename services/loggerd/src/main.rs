@@ -7,12 +7,13 @@
 #![forbid(unsafe_code)]
 use anyhow::Result;
 use clap::Parser;
-use driver_common::{
-    attach, init_logging, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings,
-    Sequenced, SystemdNotifier, Wakeable,
-};
 use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
+use ldvnav_daemon::{init_logging, SystemdNotifier};
+use ldvnav_ipc::{
+    attach, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings, Sequenced,
+    Wakeable,
+};
 use ldvnav_log::Record;
 use ldvnav_types::*;
 use loggerd::{RotateConfig, RotatingLog};

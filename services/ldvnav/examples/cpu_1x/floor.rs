@@ -14,9 +14,10 @@
 //! What the real pipeline costs above this, on the same machine in the same
 //! run, is the services' own work; the floor itself is this VM's price of
 //! the wake-ups the latency target needs.
-use driver_common::{
-    attach, monotonic_ns, node, wait_once, waitset, Due, EventPublisher, EventSubscriber,
-    IpcSettings, ReplayPace, Wakeable,
+use driver_common::{Due, ReplayPace};
+use ldvnav_ipc::{
+    attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
+    Wakeable,
 };
 use ldvnav_types::ImuSample;
 use std::time::{Duration, Instant};
@@ -60,7 +61,7 @@ pub fn run(role: &str, prefix: &str, secs: f64) -> anyhow::Result<()> {
         prefix: prefix.into(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })?;
     let end = Instant::now() + Duration::from_secs_f64(secs);
     let publisher = |s: &str, e: &str| EventPublisher::<ImuSample>::new(&me, s, e);

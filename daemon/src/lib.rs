@@ -1,7 +1,8 @@
-//! What every ldv-nav process does as a systemd service: log to the journal
+//! # ldvnav-daemon: what every ldv-nav process does as a systemd service: log to the journal
 //! when systemd started it (stderr otherwise, or when no journald answers),
 //! and speak the sd_notify protocol (READY, WATCHDOG, STOPPING, STATUS).
 //! Outside systemd `NOTIFY_SOCKET` is unset and the notifications are no-ops.
+#![forbid(unsafe_code)]
 use std::time::{Duration, Instant};
 use tracing_subscriber::prelude::*;
 

@@ -2,7 +2,7 @@
 //! `/tmp/iceoryx2` (which systemd's PrivateTmp hides from other services):
 //! the node and service files appear under the given directory and a sample
 //! still travels from a publisher to a subscriber.
-use driver_common::{node, EventPublisher, EventSubscriber, IpcSettings};
+use ldvnav_ipc::{node, EventPublisher, EventSubscriber, IpcSettings};
 use ldvnav_types::VelocityMsg;
 
 #[test]
@@ -13,7 +13,7 @@ fn root_path_setting_moves_iceoryx2_files() {
         prefix: "ldvt_root_".into(),
         root: Some(dir.path().to_string_lossy().into_owned()),
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     };
     let a = node(&s("rp-pub")).unwrap();
     let b = node(&s("rp-sub")).unwrap();

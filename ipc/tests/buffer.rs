@@ -2,7 +2,7 @@
 //! subscriber can fall behind before it loses its oldest ones. The setting
 //! reaches both sides of a service, a process asking for more than the
 //! service was created with cannot open it, and a bad value names the field.
-use driver_common::{node, EventPublisher, EventSubscriber, IpcSettings, SUBSCRIBER_BUFFER};
+use ldvnav_ipc::{node, EventPublisher, EventSubscriber, IpcSettings, SUBSCRIBER_BUFFER};
 use ldvnav_types::VelocityMsg;
 
 fn settings(name: &str, prefix: &str, buffer: usize) -> IpcSettings {

@@ -2,7 +2,7 @@
 //! service's event, so a process sleeps on a WaitSet instead of polling, and
 //! a sequence-number tracker that counts what the publisher sent but this
 //! subscriber never saw.
-use crate::{buffer_of, open_pubsub, IpcError};
+use crate::{buffer_of, open_pubsub, IpcError, Sequenced};
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
@@ -57,32 +57,6 @@ impl SeqTracker {
         v
     }
 }
-
-/// A message that carries its publisher's sequence number.
-pub trait Sequenced {
-    /// The sequence number.
-    fn seq(&self) -> u64;
-}
-
-macro_rules! sequenced {
-    ($($t:ty),*) => {$(
-        impl Sequenced for $t {
-            fn seq(&self) -> u64 {
-                self.seq
-            }
-        }
-    )*};
-}
-sequenced!(
-    ldvnav_types::ImuSample,
-    ldvnav_types::LdvSample,
-    ldvnav_types::DriverStatus,
-    ldvnav_types::VelocityMsg,
-    ldvnav_types::NavStateMsg,
-    ldvnav_types::CalibrationMsg,
-    ldvnav_types::FusionStatus,
-    ldvnav_types::DrMsg
-);
 
 /// A subscriber of `service` and (unless polling) a listener on `event`.
 pub struct EventSubscriber<T: std::fmt::Debug + ZeroCopySend + Copy + 'static> {

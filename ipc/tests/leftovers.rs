@@ -1,6 +1,6 @@
 //! A system's prefix leaves nothing in /dev/shm once its last node is gone,
 //! and nothing is removed while one is alive.
-use driver_common::{node, remove_leftovers, EventPublisher, IpcSettings, Leftovers};
+use ldvnav_ipc::{node, remove_leftovers, EventPublisher, IpcSettings, Leftovers};
 use ldvnav_types::VelocityMsg;
 
 fn shm_files(prefix: &str) -> Vec<String> {
@@ -20,7 +20,7 @@ fn the_global_management_segment_goes_with_the_last_node() {
         prefix: prefix.clone(),
         root: None,
         backpressure: false,
-        buffer: driver_common::SUBSCRIBER_BUFFER,
+        buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     };
     let a = node(&s("left-a")).unwrap();
     let mut p = EventPublisher::<VelocityMsg>::new(&a, "ldvt/left", "ldvt/left/event").unwrap();
@@ -59,6 +59,6 @@ fn the_global_management_segment_goes_with_the_last_node() {
     assert!(shm_files(&prefix).is_empty(), "{:?}", shm_files(&prefix));
     // The shared default prefix is never cleaned.
     let mut shared = s("cleanup");
-    shared.prefix = driver_common::SHARED_PREFIX.into();
+    shared.prefix = ldvnav_ipc::SHARED_PREFIX.into();
     assert_eq!(remove_leftovers(&shared).unwrap(), Leftovers::default());
 }
