@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Cross-check the IMU CAN protocol with a third-party tool: cantools decodes
-the candump log that `imu-can-driver encode` wrote, using only
+the candump log that `ldvnav encode-imu` wrote, using only
 docs/protocols/imu-can.dbc, and must recover the CSV's increments.
 
 usage: check_dbc.py DBC IMU_CSV CANDUMP_LOG [--fd]"""

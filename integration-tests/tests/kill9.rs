@@ -60,7 +60,7 @@ fn every_process_killed_and_restarted_mid_drive() {
     let drive_end_s = profile.duration_s();
     let dir = tempfile::tempdir().unwrap();
     let mut sys = common::system(dir.path(), "k");
-    let d = common::prepare(&mut sys, dir.path(), &profile, 4, 30.0);
+    let d = common::prepare(dir.path(), &profile, 4, 30.0);
     // Save every wall-clock second (10 s of drive), so the crash finds a recent file.
     let conf = std::fs::read_to_string(&d.config).unwrap();
     std::fs::write(

@@ -22,13 +22,7 @@ use std::time::Duration;
 fn whole_pipeline_on_a_short_drive() {
     let dir = tempfile::tempdir().unwrap();
     let mut sys = common::system(dir.path(), "p");
-    let d = common::prepare(
-        &mut sys,
-        dir.path(),
-        &drives::short_drive(60.0, 30.0),
-        2,
-        55.0,
-    );
+    let d = common::prepare(dir.path(), &drives::short_drive(60.0, 30.0), 2, 55.0);
     common::start(&mut sys, &d, 20.0);
     common::finish(&mut sys, Duration::from_secs(120));
     let log = read_logs(&d.log_dir).unwrap();

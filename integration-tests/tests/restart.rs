@@ -30,7 +30,7 @@ fn fusiond_restart_resumes_from_the_saved_calibration() {
         .build();
     let dir = tempfile::tempdir().unwrap();
     let mut sys = common::system(dir.path(), "r");
-    let d = common::prepare(&mut sys, dir.path(), &profile, 3, 30.0);
+    let d = common::prepare(dir.path(), &profile, 3, 30.0);
     let speed = 10.0;
     let t0 = Instant::now();
     common::start(&mut sys, &d, speed);

@@ -74,7 +74,6 @@ fn shared_memory_calibration_and_logs_are_not_world_writable() {
     let dir = tempfile::tempdir().unwrap();
     let mut sys = common::system(dir.path(), "sec");
     let d = common::prepare(
-        &mut sys,
         dir.path(),
         &nav_sim::drives::straight_drive(40.0, 40.0, 0.0),
         6,

@@ -52,7 +52,7 @@ fn long_drive_at_20x_loses_nothing_and_holds_memory_steady() {
         .unwrap_or(300.0);
     let dir = tempfile::tempdir().unwrap();
     let mut sys = common::system(dir.path(), "s");
-    let d = common::prepare(&mut sys, dir.path(), &soak_profile(drive_s), 5, 55.0);
+    let d = common::prepare(dir.path(), &soak_profile(drive_s), 5, 55.0);
     println!(
         "soak: {drive_s} s drive ({} IMU, {} LDV samples) at {SPEED}x",
         d.rec.imu.len(),

@@ -49,8 +49,8 @@ since() { python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1
 mkdir -p "$R"
 tar -xf "$cache/root.tar" -C "$R"
 install -d -m 0755 "$R/var/lib/ldvnav-replay"
-"$bin/imu-can-driver" encode --imu "$work/rec/imu.csv" --out "$R/var/lib/ldvnav-replay/imu.log" >/dev/null
-"$bin/ldv-serial-driver" encode --ldv "$work/rec/ldv.csv" --out "$R/var/lib/ldvnav-replay/ldv.cap" >/dev/null
+"$bin/ldvnav" encode-imu --imu "$work/rec/imu.csv" --out "$R/var/lib/ldvnav-replay/imu.log" >/dev/null
+"$bin/ldvnav" encode-ldv --ldv "$work/rec/ldv.csv" --out "$R/var/lib/ldvnav-replay/ldv.cap" >/dev/null
 chmod 0644 "$R"/var/lib/ldvnav-replay/*
 
 # --- install as docs/install.md says (its paths, inside the container's root)

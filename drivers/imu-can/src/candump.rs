@@ -133,3 +133,30 @@ impl<R: std::io::BufRead> Iterator for LogReader<R> {
         })
     }
 }
+
+/// Write one IMU record as the driver reads it: one CAN FD frame on
+/// `ids.fd`, or the five classic frames on `ids.classic_base + i`, 20 µs
+/// apart (docs/protocols/imu-can.md).
+pub fn write_record(
+    w: &mut impl Write,
+    t_us: u64,
+    iface: &str,
+    ids: &crate::CanIds,
+    rec: &crate::ImuRecord,
+    fd: bool,
+) -> std::io::Result<()> {
+    if fd {
+        return write_line(w, t_us, iface, ids.fd, &rec.to_fd(), true);
+    }
+    for (i, fr) in rec.to_classic().iter().enumerate() {
+        write_line(
+            w,
+            t_us + 20 * i as u64,
+            iface,
+            ids.classic_base + i as u32,
+            fr,
+            false,
+        )?;
+    }
+    Ok(())
+}

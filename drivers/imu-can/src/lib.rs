@@ -7,7 +7,6 @@
 
 pub mod candump;
 pub mod clock;
-pub mod crc;
 pub mod live;
 pub mod proto;
 pub mod reassembly;

@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand};
 use imu_can::candump::{FrameKind, RxFrame};
 use imu_can::live::LiveCan;
 use imu_can::source::{FrameSource, Replay, SourceEvent};
-use imu_can::{CanIds, ImuRecord, Reassembler};
+use imu_can::{CanIds, Reassembler};
 use ldvnav_ipc::{monotonic_ns, node, EventPublisher, IpcSettings};
 use ldvnav_types::{driver_kind, imu_flags, DriverStatus, ImuSample, SCHEMA_VERSION};
 use std::path::PathBuf;
@@ -24,8 +24,6 @@ struct Cli {
 enum Cmd {
     /// Read and publish (live from --iface, or --replay a candump log).
     Run(RunArgs),
-    /// Turn an IMU CSV (docs/formats.md) into a candump log of the protocol.
-    Encode(EncodeArgs),
 }
 
 #[derive(clap::Args)]
@@ -47,25 +45,6 @@ struct RunArgs {
     /// and a restarted driver resumes where the others are.
     #[arg(long)]
     replay_origin_ns: Option<u64>,
-}
-
-#[derive(clap::Args)]
-struct EncodeArgs {
-    /// IMU CSV input (plain or .gz).
-    #[arg(long)]
-    imu: PathBuf,
-    /// candump log output.
-    #[arg(long)]
-    out: PathBuf,
-    /// One CAN FD frame per sample instead of five classic frames.
-    #[arg(long)]
-    fd: bool,
-    /// Interface name written in the log.
-    #[arg(long, default_value = "can0")]
-    iface: String,
-    /// Wall-clock time of t = 0 in the log, s.
-    #[arg(long, default_value_t = 1_700_000_000)]
-    t0_s: u64,
 }
 
 /// The driver's TOML configuration.
@@ -130,43 +109,6 @@ fn load_config(path: &Option<PathBuf>) -> Result<Config> {
         );
     }
     Ok(c)
-}
-
-fn encode(a: &EncodeArgs) -> Result<()> {
-    let imu = nav_io::read_imu(&a.imu, nav_io::ImuFormat::Csv)?;
-    let f =
-        std::fs::File::create(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    let mut w = std::io::BufWriter::new(f);
-    let ids = CanIds::default();
-    for (k, s) in imu.iter().enumerate() {
-        let t_us = a.t0_s * 1_000_000 + (s.t_s * 1e6).round() as u64;
-        let d = |v: &nav_core::Vec3| [v[0], v[1], v[2]];
-        let rec = ImuRecord::from_si(
-            k as u16,
-            (s.t_s * 1e6).round() as u64 as u32,
-            0,
-            d(&s.d_theta_b),
-            d(&s.d_v_b),
-        );
-        if a.fd {
-            imu_can::candump::write_line(&mut w, t_us, &a.iface, ids.fd, &rec.to_fd(), true)?;
-        } else {
-            for (i, fr) in rec.to_classic().iter().enumerate() {
-                imu_can::candump::write_line(
-                    &mut w,
-                    t_us + 20 * i as u64,
-                    &a.iface,
-                    ids.classic_base + i as u32,
-                    fr,
-                    false,
-                )?;
-            }
-        }
-    }
-    use std::io::Write;
-    w.flush()?;
-    println!("encoded {} samples into {}", imu.len(), a.out.display());
-    Ok(())
 }
 
 /// Publishing state shared by the live and replay loops.
@@ -366,6 +308,5 @@ fn main() -> Result<()> {
     ldvnav_daemon::init_logging();
     match Cli::parse().cmd {
         Cmd::Run(a) => run(&a),
-        Cmd::Encode(a) => encode(&a),
     }
 }

@@ -1,7 +1,7 @@
 //! The ldv-nav IMU CAN protocol (docs/protocols/imu-can.md, imu-can.dbc):
 //! a 34-byte sample record carried in five classic CAN frames or one CAN FD
 //! frame. Pure: no I/O, no allocation, never panics on any input.
-use crate::crc::crc16_ccitt_false;
+use driver_common::crc::crc16_ccitt_false;
 
 /// LSB of the angle increments, rad.
 pub const DTHETA_LSB_RAD: f64 = 1e-10;

@@ -1,48 +1,26 @@
-//! The driver as a real process: it replays a candump log (written by its own
-//! encoder from an IMU CSV) and publishes over iceoryx2; this test process
+//! The driver as a real process: it replays a candump log (written with the
+//! protocol's own encoder) and publishes over iceoryx2; this test process
 //! subscribes and must receive every sample, in order, counted by sequence
-//! number, with the CSV's values to the protocol's LSB.
+//! number, with the encoded values to the protocol's LSB.
 use ldvnav_ipc::{node, subscriber, IpcSettings};
 use ldvnav_types::{imu_flags, service, ImuSample, SCHEMA_VERSION};
 use std::process::Command;
+
+mod common;
 use std::time::{Duration, Instant};
 
 #[test]
 fn driver_process_publishes_every_sample_in_order() {
     let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("imu.csv");
     let n = 2000;
-    let mut text = String::from("t,gx,gy,gz,ax,ay,az\n");
-    for k in 1..=n {
-        let t = k as f64 * 0.005;
-        text += &format!(
-            "{t},{},{},{},{},{},{}\n",
-            1e-3 * (t * 0.7).sin(),
-            -2e-4,
-            0.02 * (t * 0.3).cos(),
-            0.1 * (t * 1.3).sin(),
-            0.01,
-            9.79
-        );
-    }
-    std::fs::write(&csv, text).unwrap();
     let log = dir.path().join("imu.log");
+    let inc = common::write_log(&log, n, false, |t| {
+        (
+            [1e-3 * (t * 0.7).sin(), -2e-4, 0.02 * (t * 0.3).cos()],
+            [0.1 * (t * 1.3).sin(), 0.01, 9.79],
+        )
+    });
     let exe = env!("CARGO_BIN_EXE_imu-can-driver");
-    let out = Command::new(exe)
-        .args([
-            "encode",
-            "--imu",
-            csv.to_str().unwrap(),
-            "--out",
-            log.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
 
     // One fixed prefix per test: concurrent tests cannot see each other, and
     // iceoryx2's small global segment is reused by the next run.
@@ -81,15 +59,14 @@ fn driver_process_publishes_every_sample_in_order() {
     }
     assert!(exited.unwrap().success());
     assert_eq!(got.len(), n, "samples received");
-    let expected = nav_io::read_imu_csv(&csv).unwrap();
     for (k, s) in got.iter().enumerate() {
         assert_eq!(s.seq, k as u64, "sequence numbers must be contiguous");
         assert_eq!(s.schema, SCHEMA_VERSION);
         assert_eq!(s.flags & imu_flags::VALID, imu_flags::VALID);
         assert_eq!(s.flags & imu_flags::AFTER_GAP, 0);
         for i in 0..3 {
-            assert!((s.d_theta_rad[i] - expected[k].d_theta_b[i]).abs() <= 0.5e-10 + 1e-18);
-            assert!((s.d_v_mps[i] - expected[k].d_v_b[i]).abs() <= 0.5e-8 + 1e-16);
+            assert!((s.d_theta_rad[i] - inc[k].0[i]).abs() <= 0.5e-10 + 1e-18);
+            assert!((s.d_v_mps[i] - inc[k].1[i]).abs() <= 0.5e-8 + 1e-16);
         }
     }
     // Reception times are monotonic.

@@ -6,25 +6,11 @@ use ldvnav_types::ImuSample;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+mod common;
+
 fn log(dir: &std::path::Path) -> std::path::PathBuf {
-    let csv = dir.join("imu.csv");
-    let mut text = String::from("t,gx,gy,gz,ax,ay,az\n");
-    for k in 1..=4000 {
-        text += &format!("{},1e-4,0,0,0,0,9.8\n", k as f64 * 0.005);
-    }
-    std::fs::write(&csv, text).unwrap();
     let log = dir.join("imu.log");
-    let st = Command::new(env!("CARGO_BIN_EXE_imu-can-driver"))
-        .args([
-            "encode",
-            "--imu",
-            csv.to_str().unwrap(),
-            "--out",
-            log.to_str().unwrap(),
-        ])
-        .status()
-        .unwrap();
-    assert!(st.success());
+    common::write_log(&log, 4000, false, |_| ([1e-4, 0.0, 0.0], [0.0, 0.0, 9.8]));
     log
 }
 

@@ -1,5 +1,5 @@
 //! End to end on a real kernel's vcan: can-utils' `canplayer` plays the
-//! candump log that `imu-can-driver encode` wrote onto vcan0; the driver
+//! candump log written with the protocol's encoder onto vcan0; the driver
 //! *process* reads the bus live and publishes over iceoryx2; this test
 //! process subscribes and must get every sample in order. Runs inside the
 //! QEMU VM of `.ci/run` (`LDVNAV_REQUIRE_VCAN=1`); elsewhere it prints
@@ -9,6 +9,8 @@ use ldvnav_types::{service, ImuSample};
 use std::io::Write;
 use std::process::Command;
 use std::time::{Duration, Instant};
+
+mod common;
 
 #[test]
 fn driver_process_reads_canplayer_on_vcan() {
@@ -25,35 +27,11 @@ fn driver_process_reads_canplayer_on_vcan() {
     let exe = env!("CARGO_BIN_EXE_imu-can-driver");
     let dir = std::env::temp_dir().join("ldvnav-vcan-driver");
     std::fs::create_dir_all(&dir).unwrap();
-    let csv = dir.join("imu.csv");
     let n = 400;
-    let mut text = String::from("t,gx,gy,gz,ax,ay,az\n");
-    for k in 1..=n {
-        let t = k as f64 * 0.005;
-        text += &format!(
-            "{t},{},{},{},{},{},{}\n",
-            1e-3 * t.sin(),
-            2e-4,
-            0.01,
-            0.2 * t.cos(),
-            -0.01,
-            9.79
-        );
-    }
-    std::fs::write(&csv, text).unwrap();
     let log = dir.join("imu.log");
-    assert!(Command::new(exe)
-        .args([
-            "encode",
-            "--imu",
-            csv.to_str().unwrap(),
-            "--out",
-            log.to_str().unwrap(),
-            "--fd"
-        ])
-        .status()
-        .unwrap()
-        .success());
+    common::write_log(&log, n, true, |t| {
+        ([1e-3 * t.sin(), 2e-4, 0.01], [0.2 * t.cos(), -0.01, 9.79])
+    });
 
     let prefix = "ldvt_vcan_drv_";
     let me = node(&IpcSettings {

@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand};
 use ldv_serial::capture::{CaptureReader, CaptureWriter};
 use ldv_serial::proto::status;
 use ldv_serial::source::{ByteEvent, ByteSource, CaptureReplay, SerialLive};
-use ldv_serial::{Framer, LdvFrame};
+use ldv_serial::Framer;
 use ldvnav_ipc::{monotonic_ns, node, EventPublisher, IpcSettings};
 use ldvnav_types::{driver_kind, ldv_flags, DriverStatus, LdvSample, SCHEMA_VERSION};
 use std::path::PathBuf;
@@ -28,8 +28,6 @@ struct Cli {
 enum Cmd {
     /// Read and publish (live from --port, or --replay a capture).
     Run(RunArgs),
-    /// Turn an LDV CSV (docs/formats.md) into a serial capture of the protocol.
-    Encode(EncodeArgs),
 }
 
 #[derive(clap::Args)]
@@ -57,19 +55,6 @@ struct RunArgs {
     /// Also record the raw bytes of a live port to this capture file.
     #[arg(long)]
     record: Option<PathBuf>,
-}
-
-#[derive(clap::Args)]
-struct EncodeArgs {
-    /// LDV CSV input `t,v`.
-    #[arg(long)]
-    ldv: PathBuf,
-    /// Capture output.
-    #[arg(long)]
-    out: PathBuf,
-    /// Baud rate the capture pretends (sets the byte timing).
-    #[arg(long, default_value_t = 460_800)]
-    baud: u32,
 }
 
 /// TOML configuration.
@@ -108,32 +93,6 @@ fn load_config(path: &Option<PathBuf>) -> Result<Config> {
         );
     }
     Ok(c)
-}
-
-fn encode(a: &EncodeArgs) -> Result<()> {
-    let rows = nav_io::read_ldv_csv(&a.ldv)?;
-    let f =
-        std::fs::File::create(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    let mut w = CaptureWriter::new(std::io::BufWriter::new(f))?;
-    // A frame arrives complete after its 17 bytes x 10 bits on the wire.
-    let wire_ns = (17.0 * 10.0 / f64::from(a.baud) * 1e9) as u64;
-    for (k, r) in rows.iter().enumerate() {
-        let st = if r.speed_mps.abs() > 0.0 {
-            status::VALID
-        } else {
-            status::VALID | status::LOW_SIGNAL
-        };
-        let fr = LdvFrame::from_si(
-            k as u16,
-            r.speed_mps,
-            (r.t_s * 1e6).round() as u64 as u32,
-            st,
-        );
-        w.chunk((r.t_s * 1e9).round() as u64 + wire_ns, &fr.to_bytes())?;
-    }
-    w.finish()?;
-    println!("encoded {} frames into {}", rows.len(), a.out.display());
-    Ok(())
 }
 
 struct Shell {
@@ -326,6 +285,5 @@ fn main() -> Result<()> {
     ldvnav_daemon::init_logging();
     match Cli::parse().cmd {
         Cmd::Run(a) => run(&a),
-        Cmd::Encode(a) => encode(&a),
     }
 }

@@ -3,7 +3,7 @@
 //! time u32 (us) | status u8 | reserved u8 | CRC-16/CCITT-FALSE u16` (all
 //! little-endian; the CRC covers the length byte and the payload).
 //! Pure: no I/O, fixed storage, never panics on any byte sequence.
-use imu_can::crc::crc16_ccitt_false;
+use driver_common::crc::crc16_ccitt_false;
 
 /// First sync byte.
 pub const SYNC0: u8 = 0xA5;

@@ -23,43 +23,10 @@ fn s(p: &Path) -> String {
 }
 
 /// Simulate `profile`, write and encode it, write fusiond's configuration.
-pub fn prepare(sys: &mut System, dir: &Path, profile: &Profile, seed: u64, static_s: f64) -> Drive {
+pub fn prepare(dir: &Path, profile: &Profile, seed: u64, static_s: f64) -> Drive {
     let cfg = SimConfig::paper(seed);
     let rec = simulate(profile, &cfg);
-    let imu_csv = dir.join("imu.csv");
-    let ldv_csv = dir.join("ldv.csv");
-    nav_io::write_imu_csv(&imu_csv, &rec.imu).unwrap();
-    let rows: Vec<nav_io::LdvRow> = rec
-        .ldv
-        .iter()
-        .map(|l| nav_io::LdvRow {
-            t_s: l.t_s,
-            speed_mps: l.speed_mps,
-        })
-        .collect();
-    nav_io::write_ldv_csv(&ldv_csv, &rows).unwrap();
-    let candump = dir.join("imu.log");
-    let capture = dir.join("ldv.ldvcap");
-    sys.spawn(
-        "enc-imu",
-        "imu-can-driver",
-        &["encode", "--imu", &s(&imu_csv), "--out", &s(&candump)],
-        false,
-    )
-    .unwrap();
-    sys.spawn(
-        "enc-ldv",
-        "ldv-serial-driver",
-        &["encode", "--ldv", &s(&ldv_csv), "--out", &s(&capture)],
-        false,
-    )
-    .unwrap();
-    for n in ["enc-imu", "enc-ldv"] {
-        assert!(
-            sys.wait(n, Duration::from_secs(120)).unwrap().success(),
-            "{n} failed"
-        );
-    }
+    let (candump, capture) = ldvnav::replay::encode_recording(dir, &rec).unwrap();
     let calibration = dir.join("calibration.json");
     let config = dir.join("fusiond.toml");
     std::fs::write(

@@ -85,23 +85,13 @@ pub fn run(a: &Args) -> Result<()> {
     let candump = rec_dir.join("imu.log");
     let capture = rec_dir.join("ldv.ldvcap");
     let p = |x: &Path| x.to_string_lossy().into_owned();
-    sys.spawn(
-        "encode-imu",
-        "imu-can-driver",
-        &["encode", "--imu", &p(&files.imu), "--out", &p(&candump)],
-        false,
-    )?;
-    sys.spawn(
-        "encode-ldv",
-        "ldv-serial-driver",
-        &["encode", "--ldv", &p(&files.ldv), "--out", &p(&capture)],
-        false,
-    )?;
-    for n in ["encode-imu", "encode-ldv"] {
-        let st = sys.wait(n, Duration::from_secs(300))?;
-        ensure!(st.success(), "{n} failed: {}", sys.stdout(n));
-        print!("   {}", sys.stdout(n));
-    }
+    let n_imu = ldvnav::encode::imu_to_candump(&files.imu, &candump, &Default::default())?;
+    let n_ldv = ldvnav::encode::ldv_to_capture(&files.ldv, &capture, 460_800)?;
+    println!(
+        "   encoded {n_imu} samples into {}, {n_ldv} frames into {}",
+        candump.display(),
+        capture.display()
+    );
 
     let cal_path = a.out.join("calibration.json");
     let _ = std::fs::remove_file(&cal_path);

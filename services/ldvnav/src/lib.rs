@@ -2,6 +2,7 @@
 //! reading their log back (used by `ldvnav demo` and the whole-system tests
 //! in `integration-tests/`).
 #![forbid(unsafe_code)]
+pub mod encode;
 pub mod pipeline;
 pub mod procfs;
 pub mod replay;

@@ -5,6 +5,7 @@ mod cmd_align;
 mod cmd_calibrate;
 mod cmd_deadreckon;
 mod cmd_demo;
+mod cmd_encode;
 mod cmd_simulate;
 mod diagnostics;
 mod drive;
@@ -33,6 +34,10 @@ enum Cmd {
     Deadreckon(cmd_deadreckon::Args),
     /// The end-to-end demonstration on a simulated 40-minute drive.
     Demo(cmd_demo::Args),
+    /// Turn an IMU CSV (docs/formats.md) into a candump log of the IMU CAN protocol.
+    EncodeImu(cmd_encode::ImuArgs),
+    /// Turn an LDV CSV into a serial capture of the LDV protocol.
+    EncodeLdv(cmd_encode::LdvArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -42,5 +47,7 @@ fn main() -> anyhow::Result<()> {
         Cmd::Calibrate(a) => cmd_calibrate::run(&a),
         Cmd::Deadreckon(a) => cmd_deadreckon::run(&a),
         Cmd::Demo(a) => cmd_demo::run(&a),
+        Cmd::EncodeImu(a) => cmd_encode::imu(&a),
+        Cmd::EncodeLdv(a) => cmd_encode::ldv(&a),
     }
 }

@@ -91,16 +91,15 @@ pub fn bench_system(
     rec: &nav_sim::Recording,
 ) -> Result<(System, PathBuf, PathBuf)> {
     let prefix = format!("{tag}{}_", std::process::id());
-    let mut sys = System::new(crate::pipeline::Bins::locate()?, &dir.join("p"), &prefix)?;
-    let (cd, cap) = encode_recording(&mut sys, dir, rec)?;
+    let sys = System::new(crate::pipeline::Bins::locate()?, &dir.join("p"), &prefix)?;
+    let (cd, cap) = encode_recording(dir, rec)?;
     Ok((sys, cd, cap))
 }
 
 /// Write a simulated recording as the project's CSV files in `dir` and turn
-/// them into the wire formats with the drivers' own encoders (as processes
-/// of `sys`): returns the candump log and the serial capture.
+/// them into the wire formats with the drivers' codecs (`crate::encode`):
+/// returns the candump log and the serial capture.
 pub fn encode_recording(
-    sys: &mut System,
     dir: &std::path::Path,
     rec: &nav_sim::Recording,
 ) -> Result<(PathBuf, PathBuf)> {
@@ -115,25 +114,8 @@ pub fn encode_recording(
         })
         .collect();
     nav_io::write_ldv_csv(&ldv_csv, &rows)?;
-    let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
     let (cd, cap) = (dir.join("imu.log"), dir.join("ldv.ldvcap"));
-    sys.spawn(
-        "enc-imu",
-        IMU_DRIVER,
-        &["encode", "--imu", &s(&imu_csv), "--out", &s(&cd)],
-        false,
-    )?;
-    sys.spawn(
-        "enc-ldv",
-        LDV_DRIVER,
-        &["encode", "--ldv", &s(&ldv_csv), "--out", &s(&cap)],
-        false,
-    )?;
-    for n in ["enc-imu", "enc-ldv"] {
-        anyhow::ensure!(
-            sys.wait(n, Duration::from_secs(120))?.success(),
-            "{n} failed (see its .err file)"
-        );
-    }
+    crate::encode::imu_to_candump(&imu_csv, &cd, &Default::default())?;
+    crate::encode::ldv_to_capture(&ldv_csv, &cap, 460_800)?;
     Ok((cd, cap))
 }

@@ -1,0 +1,54 @@
+//! `ldvnav encode-imu` / `ldvnav encode-ldv`: simulator CSV files in the
+//! drivers' wire formats (`ldvnav::encode`), for replaying through them.
+use anyhow::Result;
+use ldvnav::encode::{imu_to_candump, ldv_to_capture, CandumpOptions};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct ImuArgs {
+    /// IMU CSV input (plain or .gz).
+    #[arg(long)]
+    imu: PathBuf,
+    /// candump log output (candump's own suffix is .log).
+    #[arg(long)]
+    out: PathBuf,
+    /// One CAN FD frame per sample instead of five classic frames.
+    #[arg(long)]
+    fd: bool,
+    /// Interface name written in the log.
+    #[arg(long, default_value = "can0")]
+    iface: String,
+    /// Wall-clock time of t = 0 in the log, s.
+    #[arg(long, default_value_t = 1_700_000_000)]
+    t0_s: u64,
+}
+
+#[derive(clap::Args)]
+pub struct LdvArgs {
+    /// LDV CSV input `t,v`.
+    #[arg(long)]
+    ldv: PathBuf,
+    /// Capture output.
+    #[arg(long)]
+    out: PathBuf,
+    /// Baud rate the capture pretends (sets the byte timing).
+    #[arg(long, default_value_t = 460_800)]
+    baud: u32,
+}
+
+pub fn imu(a: &ImuArgs) -> Result<()> {
+    let o = CandumpOptions {
+        fd: a.fd,
+        iface: a.iface.clone(),
+        t0_s: a.t0_s,
+    };
+    let n = imu_to_candump(&a.imu, &a.out, &o)?;
+    println!("encoded {n} samples into {}", a.out.display());
+    Ok(())
+}
+
+pub fn ldv(a: &LdvArgs) -> Result<()> {
+    let n = ldv_to_capture(&a.ldv, &a.out, a.baud)?;
+    println!("encoded {n} frames into {}", a.out.display());
+    Ok(())
+}

@@ -1,0 +1,82 @@
+//! The simulator's CSV files (docs/formats.md) in the drivers' wire formats
+//! (docs/protocols/), with the drivers' own codecs: the IMU as a candump log
+//! of the CAN protocol, the LDV as a serial capture. What the demo, the
+//! whole-system tests and the systemd tier replay through the drivers.
+use anyhow::{Context, Result};
+use imu_can::{CanIds, ImuRecord};
+use ldv_serial::capture::CaptureWriter;
+use ldv_serial::proto::status;
+use ldv_serial::LdvFrame;
+use std::io::Write;
+use std::path::Path;
+
+/// candump log options.
+#[derive(Debug, Clone)]
+pub struct CandumpOptions {
+    /// One CAN FD frame per sample instead of five classic frames.
+    pub fd: bool,
+    /// Interface name written into the log.
+    pub iface: String,
+    /// Log time of the simulator's t = 0, whole seconds (the drivers' replay
+    /// origin plays the recording's first second at the origin).
+    pub t0_s: u64,
+}
+
+impl Default for CandumpOptions {
+    fn default() -> Self {
+        Self {
+            fd: false,
+            iface: "can0".into(),
+            t0_s: 1_700_000_000,
+        }
+    }
+}
+
+/// Write the IMU CSV `imu_csv` as a candump log `out`; returns the samples written.
+pub fn imu_to_candump(imu_csv: &Path, out: &Path, o: &CandumpOptions) -> Result<usize> {
+    let imu = nav_io::read_imu(imu_csv, nav_io::ImuFormat::Csv)?;
+    let f = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    let ids = CanIds::default();
+    for (k, s) in imu.iter().enumerate() {
+        let t_us = o.t0_s * 1_000_000 + (s.t_s * 1e6).round() as u64;
+        let d = |v: &nav_core::Vec3| [v[0], v[1], v[2]];
+        // The device's 32-bit µs clock and 16-bit counter wrap as on the IMU.
+        let rec = ImuRecord::from_si(
+            k as u16,
+            (s.t_s * 1e6).round() as u64 as u32,
+            0,
+            d(&s.d_theta_b),
+            d(&s.d_v_b),
+        );
+        imu_can::candump::write_record(&mut w, t_us, &o.iface, &ids, &rec, o.fd)?;
+    }
+    w.flush()?;
+    Ok(imu.len())
+}
+
+/// Write the LDV CSV `ldv_csv` as a serial capture `out` at `baud` (it sets
+/// when each frame is complete on the wire); returns the frames written.
+pub fn ldv_to_capture(ldv_csv: &Path, out: &Path, baud: u32) -> Result<usize> {
+    let rows = nav_io::read_ldv_csv(ldv_csv)?;
+    let f = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut w = CaptureWriter::new(std::io::BufWriter::new(f))?;
+    // A frame arrives complete after its 17 bytes x 10 bits on the wire.
+    let wire_ns = (17.0 * 10.0 / f64::from(baud) * 1e9) as u64;
+    for (k, r) in rows.iter().enumerate() {
+        let st = if r.speed_mps.abs() > 0.0 {
+            status::VALID
+        } else {
+            status::VALID | status::LOW_SIGNAL
+        };
+        let fr = LdvFrame::from_si(
+            k as u16,
+            r.speed_mps,
+            (r.t_s * 1e6).round() as u64 as u32,
+            st,
+        );
+        w.chunk((r.t_s * 1e9).round() as u64 + wire_ns, &fr.to_bytes())?;
+    }
+    w.finish()?;
+    Ok(rows.len())
+}
