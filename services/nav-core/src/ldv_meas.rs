@@ -4,7 +4,7 @@
 //! function (tests/ldv_jacobian.rs).
 //!
 //! Rates: the lever-arm terms use `w_eb_b = w_ib_b - c_bn w_ie_n`, the body
-//! rate relative to the Earth (NOTES.md item 5), from bias-corrected gyros.
+//! rate relative to the Earth (docs/paper.md (P.5)), from bias-corrected gyros.
 use crate::calib::{LdvCalibration, LdvModelKind};
 use crate::idx::{self, at};
 use crate::rotation::{rot_x, rot_z, skew};

@@ -58,7 +58,7 @@ pub struct SimConfig {
 }
 
 impl SimConfig {
-    /// The paper's parameter values (NOTES.md, Table 1), start near 28.2 N 112.9 E.
+    /// The paper's parameter values (docs/paper.md, its Table 1), start near 28.2 N 112.9 E.
     pub fn paper(seed: u64) -> Self {
         Self {
             start: Geodetic::from_deg(28.2, 112.9, 50.0),
