@@ -100,6 +100,9 @@ fn every_process_killed_and_restarted_mid_drive() {
                     true,
                 )
                 .unwrap(),
+            "deadreckond" => sys
+                .spawn::<&str>("deadreckond", "deadreckond", &[], true)
+                .unwrap(),
             n => sys
                 .spawn(n, n, &["--config", &d.config.to_string_lossy()], true)
                 .unwrap(),

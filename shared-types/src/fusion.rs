@@ -138,6 +138,14 @@ pub mod calibration_flags {
     pub const SAVE_FAILED: u32 = 1 << 2;
     /// The carrier-centre model (else the traditional O_b-referenced one).
     pub const CARRIER_CENTRE: u32 = 1 << 3;
+    /// The paper's small-angle misalignment `I - [phi x]` (else the exact rotation).
+    pub const SMALL_ANGLE: u32 = 1 << 4;
+    /// The tyre-slip state is estimated (`slip_rad_per_mps2`).
+    pub const SLIP_STATE: u32 = 1 << 5;
+    /// The suspension pitch-compliance state is estimated (`pitch_c_rad_per_mps2`).
+    pub const PITCH_STATE: u32 = 1 << 6;
+    /// The car states of the realistic model are estimated.
+    pub const CAR_STATES: u32 = 1 << 7;
 }
 
 /// LDV calibration state (`ldvnav/calibration`), at 1 Hz and whenever a

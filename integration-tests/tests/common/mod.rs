@@ -78,13 +78,8 @@ pub fn start_with(sys: &mut System, d: &Drive, speed: f64, fsync_ms: u64) -> Dri
     .unwrap();
     sys.spawn("fusiond", "fusiond", &["--config", &s(&d.config)], true)
         .unwrap();
-    sys.spawn(
-        "deadreckond",
-        "deadreckond",
-        &["--config", &s(&d.config)],
-        true,
-    )
-    .unwrap();
+    sys.spawn::<&str>("deadreckond", "deadreckond", &[], true)
+        .unwrap();
     let r = DriveReplay::new(
         d.candump.clone(),
         d.capture.clone(),

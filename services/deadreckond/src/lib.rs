@@ -11,10 +11,10 @@
 //! comes back. Pure: the process feeds it messages.
 #![forbid(unsafe_code)]
 use ldvnav_types::{
-    dr_flags, imu_flags, nav_flags, velocity_flags, CalibrationMsg, DrMsg, ImuSample, NavStateMsg,
-    VelocityMsg, SCHEMA_VERSION,
+    calibration_flags, dr_flags, imu_flags, nav_flags, velocity_flags, CalibrationMsg, DrMsg,
+    ImuSample, NavStateMsg, VelocityMsg, SCHEMA_VERSION,
 };
-use nav_core::calib::LdvCalibration;
+use nav_core::calib::{LdvCalibration, LdvModelKind};
 use nav_core::dr::{DeadReckoner, DrVariant};
 use nav_core::ldv_meas::MeasOptions;
 use nav_core::rotation::{euler_from_c_nb, q_nb_from_euler, Euler};
@@ -33,6 +33,23 @@ const RAW: usize = 128;
 /// is not waiting for IMU epochs still to come (the time bases disagree,
 /// e.g. after a fusiond restart): it takes effect at once.
 const MAX_AHEAD_US: u64 = 100_000;
+
+/// The measurement options a calibration message's flags give
+/// (`calibration_flags`: the model and the states its filter estimates).
+pub fn meas_options(flags: u32) -> MeasOptions {
+    let on = |bit: u32| flags & bit != 0;
+    MeasOptions {
+        model: if on(calibration_flags::CARRIER_CENTRE) {
+            LdvModelKind::CarrierCentre
+        } else {
+            LdvModelKind::Traditional
+        },
+        exact_rotation: !on(calibration_flags::SMALL_ANGLE),
+        slip_state: on(calibration_flags::SLIP_STATE),
+        pitch_state: on(calibration_flags::PITCH_STATE),
+        car_states: on(calibration_flags::CAR_STATES),
+    }
+}
 
 /// The dead-reckoning service logic.
 pub struct DrService {
@@ -69,7 +86,8 @@ pub struct DrService {
 }
 
 impl DrService {
-    /// New service; `opt` must match fusiond's measurement options.
+    /// New service; `opt` are the measurement options until fusiond's
+    /// first calibration message says which ones its filter uses.
     pub fn new(opt: MeasOptions) -> Self {
         Self {
             opt,
@@ -112,13 +130,21 @@ impl DrService {
         }
     }
 
-    /// fusiond's calibration changed.
+    /// fusiond's calibration changed; its flags say which measurement model
+    /// it belongs to, and the readings are compensated with that model.
     pub fn push_calibration(&mut self, c: &CalibrationMsg) {
         self.cal = Some(*c);
+        self.opt = meas_options(c.flags);
         let cal = self.calibration();
         if let Some(dr) = self.dr.as_mut() {
+            dr.set_options(self.opt);
             dr.set_calibration(&cal, DrVariant::Full);
         }
+    }
+
+    /// The measurement options in use (from the last calibration message).
+    pub fn options(&self) -> MeasOptions {
+        self.opt
     }
 
     /// fusiond's navigation state: the first aligned one starts the dead

@@ -4,7 +4,7 @@
 //! samples flow) and drains everything then, velocity messages taking
 //! effect in time order among the IMU epochs (`DrService::push_velocity`).
 #![forbid(unsafe_code)]
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Parser;
 use deadreckond::DrService;
 use ldvnav_daemon::{init_logging, SystemdNotifier};
@@ -13,7 +13,6 @@ use ldvnav_ipc::{
     Wakeable,
 };
 use ldvnav_types::{CalibrationMsg, DrMsg, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Longest wait while IMU samples arrive (no velocity messages).
@@ -28,9 +27,6 @@ const IDLE_WAIT: Duration = Duration::from_millis(200);
     about = "ldv-nav dead-reckoning service"
 )]
 struct Cli {
-    /// fusiond's TOML configuration (the measurement model must match).
-    #[arg(long)]
-    config: PathBuf,
     /// The velocity counts as stale after this long without a good reading, ms.
     #[arg(long, default_value_t = 500)]
     stale_ms: u64,
@@ -41,11 +37,9 @@ struct Cli {
 }
 
 fn run(cli: &Cli) -> Result<()> {
-    let text = std::fs::read_to_string(&cli.config)
-        .with_context(|| format!("reading {}", cli.config.display()))?;
-    let cfg = fusiond::config::FusionConfig::from_toml(&text)
-        .with_context(|| format!("{}: invalid configuration", cli.config.display()))?;
-    let mut svc = DrService::new(cfg.navigator()?.ldv.meas);
+    // The default model's options until fusiond's first calibration message
+    // says which its filter uses (`calibration_flags`).
+    let mut svc = DrService::new(nav_core::preset::FilterModel::default().config().meas);
     if cli.no_raw_fallback {
         svc = svc.without_raw_fallback();
     }

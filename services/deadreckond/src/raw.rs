@@ -18,8 +18,7 @@ impl DrService {
     pub fn push_raw_ldv(&mut self, l: &LdvSample) {
         let ok = l.flags & ldv_flags::VALID != 0
             && l.flags & ldv_flags::LOW_SIGNAL == 0
-            && l.speed_mps.is_finite()
-            && l.speed_mps.abs() < 100.0;
+            && nav_core::navigator::plausible_ldv_speed(l.speed_mps);
         if !ok || !self.fallback_enabled {
             return;
         }

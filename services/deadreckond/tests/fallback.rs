@@ -85,6 +85,8 @@ fn run(
             }
         }
     }
+    // deadreckond compensates with the model fusiond's calibration messages name.
+    assert_eq!(dr.options(), cfg.navigator().unwrap().ldv.meas);
     out
 }
 
@@ -100,7 +102,8 @@ fn dead_reckoning_rides_out_a_stopped_fusiond_on_the_raw_ldv() {
         &SimConfig::paper(3),
     );
     let (imu, ldv) = common::samples(&rec, T0_US);
-    let opt = config().navigator().unwrap().ldv.meas;
+    // Started with the paper model's options: the messages must switch it.
+    let opt = nav_core::preset::FilterModel::Paper.config().meas;
     let normal = run(&rec, &imu, &ldv, DrService::new(opt), false);
     let with = run(&rec, &imu, &ldv, DrService::new(opt), true);
     let without = run(

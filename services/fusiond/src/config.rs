@@ -5,8 +5,9 @@ use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_core::navigator::NavigatorConfig;
 use nav_core::preset::FilterModel;
+use nav_core::settings::NavSettings;
 use nav_core::spec::SensorSpec;
-use nav_core::{Geodetic, InsConfig};
+use nav_core::Geodetic;
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -35,6 +36,8 @@ pub struct Filter {
     pub slip_state: bool,
     /// With the paper model: estimate the suspension pitch compliance.
     pub pitch_state: bool,
+    /// The paper's small-angle misalignment `I - [phi x]` instead of the exact rotation.
+    pub small_angle: bool,
     /// Lateral NHC noise (the realistic model's floor), m/s; default the model's.
     pub nhc_sigma_lat_mps: Option<f64>,
     /// Vertical NHC noise, m/s; default the model's.
@@ -206,6 +209,7 @@ impl Default for Filter {
             model: "realistic".into(),
             slip_state: false,
             pitch_state: false,
+            small_angle: false,
             nhc_sigma_lat_mps: None,
             nhc_sigma_up_mps: None,
             gate_nis: d.gate_nis,
@@ -317,27 +321,7 @@ impl FusionConfig {
 
     /// The navigator's configuration.
     pub fn navigator(&self) -> Result<NavigatorConfig, FusionError> {
-        let s = &self.site;
-        let mut ins = InsConfig::new(Geodetic::from_deg(s.lat_deg, s.lon_deg, s.h_m));
-        ins.static_s = s.static_s;
-        ins.coarse_s = (s.static_s / 15.0).clamp(1.0, 60.0);
-        ins.validate()?;
-        let f = &self.filter;
-        let model = filter_model(&f.model)?;
-        let mut ldv = model.config();
-        if model == FilterModel::Paper {
-            ldv.meas.slip_state = f.slip_state;
-            ldv.meas.pitch_state = f.pitch_state;
-        }
-        if let Some(s) = f.nhc_sigma_lat_mps {
-            ldv.nhc_sigma_lat_mps = s;
-        }
-        if let Some(s) = f.nhc_sigma_up_mps {
-            ldv.nhc_sigma_up_mps = s;
-        }
-        ldv.gate_nis = f.gate_nis;
-        ldv.min_speed_mps = f.min_speed_mps;
-        self.sensor_spec().apply(&mut ldv).map_err(|e| match e {
+        self.settings()?.navigator().map_err(|e| match e {
             nav_core::NavError::Config { field, reason } if field.contains('.') => {
                 bad(toml_name(field), reason)
             }
@@ -351,8 +335,26 @@ impl FusionConfig {
                 bad(&format!("{section}{name}"), reason)
             }
             other => FusionError::from(other),
-        })?;
-        Ok(NavigatorConfig { ins, ldv })
+        })
+    }
+
+    /// The navigator's settings this file gives (`nav_core::settings`, the
+    /// one builder every tool uses).
+    pub fn settings(&self) -> Result<NavSettings, FusionError> {
+        let (s, f) = (&self.site, &self.filter);
+        Ok(NavSettings {
+            site: Geodetic::from_deg(s.lat_deg, s.lon_deg, s.h_m),
+            static_s: s.static_s,
+            model: filter_model(&f.model)?,
+            slip_state: f.slip_state,
+            pitch_state: f.pitch_state,
+            small_angle: f.small_angle,
+            nhc_sigma_lat_mps: f.nhc_sigma_lat_mps,
+            nhc_sigma_up_mps: f.nhc_sigma_up_mps,
+            gate_nis: Some(f.gate_nis),
+            min_speed_mps: Some(f.min_speed_mps),
+            spec: self.sensor_spec(),
+        })
     }
 }
 

@@ -58,5 +58,5 @@ pub fn imu_ok(s: &ImuSample) -> bool {
 /// at speed it means the beam lost the road and it is refused.
 pub fn ldv_ok(s: &LdvSample, min_speed_mps: f64) -> bool {
     let low = s.flags & ldv_flags::LOW_SIGNAL != 0 && s.speed_mps.abs() >= min_speed_mps;
-    s.flags & ldv_flags::VALID != 0 && !low && s.speed_mps.is_finite() && s.speed_mps.abs() < 100.0
+    s.flags & ldv_flags::VALID != 0 && !low && nav_core::navigator::plausible_ldv_speed(s.speed_mps)
 }

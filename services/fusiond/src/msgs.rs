@@ -5,9 +5,11 @@ use ldvnav_types::{
     calibration_flags, nav_flags, phase, velocity_flags, CalibrationMsg, NavStateMsg, VelocityMsg,
     SCHEMA_VERSION,
 };
+use nav_core::calib::LdvModelKind;
 use nav_core::earth;
 use nav_core::idx;
 use nav_core::ldv_filter::{LdvCounters, LdvOutcome, PMat};
+use nav_core::ldv_meas::MeasOptions;
 use nav_core::navigator::NavigatorState;
 use nav_core::Phase;
 
@@ -126,7 +128,7 @@ pub fn all_converged(st: &NavigatorState) -> bool {
 pub fn calibration_msg(
     st: &NavigatorState,
     counters: &LdvCounters,
-    carrier_centre: bool,
+    meas: &MeasOptions,
     from_file: bool,
     saved_generation: u64,
     save_failed: bool,
@@ -142,8 +144,21 @@ pub fn calibration_msg(
     if save_failed {
         flags |= calibration_flags::SAVE_FAILED;
     }
-    if carrier_centre {
-        flags |= calibration_flags::CARRIER_CENTRE;
+    // The measurement model, so that a consumer (deadreckond) compensates
+    // readings the way the filter does.
+    for (on, bit) in [
+        (
+            meas.model == LdvModelKind::CarrierCentre,
+            calibration_flags::CARRIER_CENTRE,
+        ),
+        (!meas.exact_rotation, calibration_flags::SMALL_ANGLE),
+        (meas.slip_state, calibration_flags::SLIP_STATE),
+        (meas.pitch_state, calibration_flags::PITCH_STATE),
+        (meas.car_states, calibration_flags::CAR_STATES),
+    ] {
+        if on {
+            flags |= bit;
+        }
     }
     CalibrationMsg {
         schema: SCHEMA_VERSION,

@@ -57,3 +57,28 @@ fn bad_values_name_their_field() {
     let e = err("[filter]\nmodel = \"carrier-centre\"\n");
     assert!(e.contains("site"), "missing section not named: {e}");
 }
+
+/// fusiond and `ldvnav calibrate` build the navigator through the same
+/// settings: the same options give the same configuration, and fusiond can
+/// select what the CLI can (the small-angle form).
+#[test]
+fn the_file_and_the_cli_build_the_same_navigator() {
+    use nav_core::preset::FilterModel;
+    use nav_core::settings::NavSettings;
+    let text = format!("{SITE}static_s = 300.0\n[filter]\nmodel = \"paper\"\nslip_state = true\nsmall_angle = true\n");
+    let file = FusionConfig::from_toml(&text).unwrap().navigator().unwrap();
+    let cli = NavSettings {
+        slip_state: true,
+        small_angle: true,
+        ..NavSettings::new(
+            nav_core::Geodetic::from_deg(28.2, 112.9, 50.0),
+            300.0,
+            FilterModel::Paper,
+        )
+    }
+    .navigator()
+    .unwrap();
+    assert_eq!(format!("{file:?}"), format!("{cli:?}"));
+    assert!(!file.ldv.meas.exact_rotation && file.ldv.meas.slip_state);
+    assert_eq!(file.ins.coarse_s, 20.0);
+}

@@ -27,7 +27,7 @@ pub struct Aligned {
 pub fn align(imu: &[nav_core::ImuIncrement], pos: Geodetic, static_s: f64) -> Result<Aligned> {
     let mut cfg = InsConfig::new(pos);
     cfg.static_s = static_s;
-    cfg.coarse_s = (static_s / 15.0).clamp(1.0, 60.0);
+    cfg.coarse_s = nav_core::settings::coarse_s_for(static_s);
     let mut ins = Ins::new(cfg).context("alignment configuration")?;
     let mut rejected = Vec::new();
     for s in imu {

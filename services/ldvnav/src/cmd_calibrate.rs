@@ -4,7 +4,8 @@ use crate::run::{feed, progress};
 use anyhow::{Context, Result};
 use nav_core::navigator::{Navigator, NavigatorConfig, NavigatorState};
 use nav_core::preset::FilterModel;
-use nav_core::{InsConfig, Phase};
+use nav_core::settings::NavSettings;
+use nav_core::Phase;
 use nav_io::ImuFormat;
 use serde_json::json;
 use std::io::Write;
@@ -102,26 +103,17 @@ impl SpecArgs {
 /// Navigator configuration from the arguments; a bad data-sheet value
 /// names its flag.
 pub fn config(a: &Args) -> Result<NavigatorConfig> {
-    let mut ins = InsConfig::new(a.site.position());
-    ins.static_s = a.site.static_s;
-    ins.coarse_s = (a.site.static_s / 15.0).clamp(1.0, 60.0);
-    let mut ldv = a.model.config();
-    if a.model == FilterModel::Paper {
-        ldv.meas.slip_state = a.slip_state;
-        ldv.meas.pitch_state = a.pitch_state;
-    }
-    ldv.meas.exact_rotation = !a.small_angle;
-    if let Some(s) = a.nhc_sigma_lat {
-        ldv.nhc_sigma_lat_mps = s;
-    }
-    if let Some(s) = a.nhc_sigma_up {
-        ldv.nhc_sigma_up_mps = s;
-    }
-    a.spec
-        .spec()
-        .apply(&mut ldv)
-        .context("sensor data sheet (--ldv-*, --imu-*, --*-drift-*)")?;
-    Ok(NavigatorConfig { ins, ldv })
+    let s = NavSettings {
+        slip_state: a.slip_state,
+        pitch_state: a.pitch_state,
+        small_angle: a.small_angle,
+        nhc_sigma_lat_mps: a.nhc_sigma_lat,
+        nhc_sigma_up_mps: a.nhc_sigma_up,
+        spec: a.spec.spec(),
+        ..NavSettings::new(a.site.position(), a.site.static_s, a.model)
+    };
+    s.navigator()
+        .context("settings (--static-s, --nhc-*, the data sheet --ldv-*, --imu-*, --*-drift-*)")
 }
 
 /// The calibration.json document (docs/formats.md section 6): with the

@@ -114,7 +114,7 @@ pub fn run(a: &Args) -> Result<()> {
     sys.set_env("LDVNAV_IPC_BUFFER", &buffer.to_string());
     sys.spawn("loggerd", "loggerd", &["--dir", &p(&log_dir)], true)?;
     sys.spawn("fusiond", "fusiond", &["--config", &p(&conf)], true)?;
-    sys.spawn("deadreckond", "deadreckond", &["--config", &p(&conf)], true)?;
+    sys.spawn::<&str>("deadreckond", "deadreckond", &[], true)?;
     // Both drivers on one replay origin, so the IMU log and the LDV capture
     // play aligned with each other.
     ldvnav::replay::DriveReplay::new(candump, capture, a.speed, Duration::from_millis(500))

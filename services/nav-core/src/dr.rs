@@ -92,6 +92,11 @@ impl DeadReckoner {
         }
     }
 
+    /// Replace the measurement options (the model the calibration belongs to).
+    pub fn set_options(&mut self, opt: MeasOptions) {
+        self.opt = opt;
+    }
+
     /// Replace the calibration (an online estimate that moved), keeping the variant's part.
     pub fn set_calibration(&mut self, cal: &LdvCalibration, variant: DrVariant) {
         self.cal = variant.applied(cal);

@@ -60,6 +60,7 @@ pub mod preset;
 pub mod propagate;
 pub mod rotation;
 pub mod row_noise;
+pub mod settings;
 pub mod small_rotation;
 pub mod spec;
 pub mod stationary;

@@ -24,7 +24,8 @@ use crate::stationary::{StationaryConfig, StationaryDetector};
 use crate::types::ImuIncrement;
 
 pub use crate::navigator_types::{
-    CompensatedVelocity, LdvSample, NavigatorConfig, NavigatorState, Processed,
+    plausible_ldv_speed, CompensatedVelocity, LdvSample, NavigatorConfig, NavigatorState,
+    Processed, MAX_LDV_SPEED_MPS,
 };
 
 /// Readings waiting for the IMU: 0.32 s of them at 100 Hz (a reading
@@ -230,7 +231,7 @@ impl Navigator {
             }
             return Ok(LdvOutcome::Aligning);
         };
-        if !(l.t_s.is_finite() && l.speed_mps.is_finite()) || l.speed_mps.abs() > 150.0 {
+        if !(l.t_s.is_finite() && plausible_ldv_speed(l.speed_mps)) {
             a.filt.counters.invalid += 1;
             return Err(NavError::NonFinite {
                 what: "LDV sample",

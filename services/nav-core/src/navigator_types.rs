@@ -10,6 +10,16 @@ use crate::rotation::Euler;
 use crate::row_noise::RowNoiseReport;
 use crate::types::{NavState, Vec3};
 
+/// The one plausibility rule for an LDV reading: finite and below this
+/// speed, m/s (360 km/h), in fusiond's input checks, the navigator and
+/// deadreckond's fallback alike.
+pub const MAX_LDV_SPEED_MPS: f64 = 100.0;
+
+/// Whether `speed_mps` is a plausible LDV reading ([`MAX_LDV_SPEED_MPS`]).
+pub fn plausible_ldv_speed(speed_mps: f64) -> bool {
+    speed_mps.is_finite() && speed_mps.abs() < MAX_LDV_SPEED_MPS
+}
+
 /// One LDV reading.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LdvSample {

@@ -201,7 +201,7 @@ pub fn run_traced(
     let rec = simulate(&prof, &cfg);
     let mut ins = nav_core::InsConfig::new(rec.config.start);
     ins.static_s = len.static_s;
-    ins.coarse_s = (len.static_s / 15.0).clamp(1.0, 60.0);
+    ins.coarse_s = nav_core::settings::coarse_s_for(len.static_s);
     let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
         ins,
         ldv: with_mc_prior(ldv),

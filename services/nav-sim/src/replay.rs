@@ -9,7 +9,7 @@ use nav_core::ImuIncrement;
 pub fn navigator(rec: &Recording, static_s: f64) -> Navigator {
     let mut ins = nav_core::InsConfig::new(rec.config.start);
     ins.static_s = static_s;
-    ins.coarse_s = (static_s / 15.0).clamp(1.0, 60.0);
+    ins.coarse_s = nav_core::settings::coarse_s_for(static_s);
     Navigator::new(nav_core::navigator::NavigatorConfig {
         ins,
         ldv: Default::default(),

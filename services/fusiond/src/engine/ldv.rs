@@ -3,7 +3,6 @@
 //! its queue, once the IMU epochs cover the reading's window: docs/ldv-filter.md
 //! (L.17)), then a calibration message when one is due.
 use super::{add_counters, msgs, Fusion, LdvIn, Out, PENDING_LDV};
-use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvOutcome;
 use nav_core::navigator::{LdvSample as NavLdv, NavigatorState};
 use nav_core::Phase;
@@ -104,7 +103,7 @@ impl Fusion {
             let m = msgs::calibration_msg(
                 st,
                 &counters,
-                self.model == LdvModelKind::CarrierCentre,
+                &self.nav_cfg.ldv.meas,
                 self.from_file,
                 self.saved_generation,
                 self.save_failed,

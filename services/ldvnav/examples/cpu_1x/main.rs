@@ -72,7 +72,7 @@ fn main() -> anyhow::Result<()> {
     let log = dir.path().join("log");
     sys.spawn("loggerd", "loggerd", &["--dir", &s(&log)], true)?;
     sys.spawn("fusiond", "fusiond", &["--config", &s(&conf)], true)?;
-    sys.spawn("deadreckond", "deadreckond", &["--config", &s(&conf)], true)?;
+    sys.spawn::<&str>("deadreckond", "deadreckond", &[], true)?;
     let r = DriveReplay::new(cd, cap, 1.0, Duration::from_millis(500));
     r.spawn(&mut sys)?;
     println!(

@@ -34,7 +34,7 @@ pub fn truth8(c: &SimConfig) -> [f64; 8] {
 pub fn run(rec: &Recording, static_s: f64, ldv: LdvFilterConfig) -> NavigatorState {
     let mut ins = InsConfig::new(rec.config.start);
     ins.static_s = static_s;
-    ins.coarse_s = (static_s / 15.0).clamp(1.0, 60.0);
+    ins.coarse_s = nav_core::settings::coarse_s_for(static_s);
     let mut nav = Navigator::new(NavigatorConfig { ins, ldv }).unwrap();
     replay(rec, &mut nav, |_, _| {});
     nav.state()
