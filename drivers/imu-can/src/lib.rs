@@ -6,7 +6,6 @@
 #![forbid(unsafe_code)]
 
 pub mod candump;
-pub mod clock;
 pub mod live;
 pub mod proto;
 pub mod reassembly;

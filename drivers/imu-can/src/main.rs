@@ -4,6 +4,7 @@
 #![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
+use driver_common::DeviceClock;
 use imu_can::candump::{FrameKind, RxFrame};
 use imu_can::live::LiveCan;
 use imu_can::source::{FrameSource, Replay, SourceEvent};
@@ -117,8 +118,7 @@ struct Shell {
     imu: EventPublisher<ImuSample>,
     status: EventPublisher<DriverStatus>,
     dt_s: f64,
-    device_epoch_us: u64,
-    last_device_us: Option<u32>,
+    device_clock: DeviceClock,
     link_errors: u64,
     last_status: Instant,
     /// Live source: frame times are CLOCK_MONOTONIC reception times.
@@ -141,13 +141,6 @@ impl Shell {
         let Some(d) = self.reasm.push(f.id, f.bytes()) else {
             return Ok(());
         };
-        // Unwrap the 32-bit device clock.
-        if let Some(last) = self.last_device_us {
-            if d.rec.device_t_us < last {
-                self.device_epoch_us += 1 << 32;
-            }
-        }
-        self.last_device_us = Some(d.rec.device_t_us);
         let mut flags = imu_flags::VALID;
         if d.after_gap {
             flags |= imu_flags::AFTER_GAP;
@@ -155,10 +148,7 @@ impl Shell {
         if d.rec.status & imu_can::proto::status::SENSOR_FAULT != 0 {
             flags |= imu_flags::DEVICE_FAULT;
         }
-        let (dt_s, dev_us) = (
-            self.dt_s,
-            self.device_epoch_us + u64::from(d.rec.device_t_us),
-        );
+        let (dt_s, dev_us) = (self.dt_s, self.device_clock.unwrap(d.rec.device_t_us));
         // Reception time of the frame that completed the sample.
         let t_ns = if self.live_times {
             f.t_us * 1000
@@ -227,8 +217,7 @@ fn run(a: &RunArgs) -> Result<()> {
         imu: EventPublisher::open(&node)?,
         status: EventPublisher::open(&node)?,
         dt_s: 1.0 / cfg.sample_rate_hz,
-        device_epoch_us: 0,
-        last_device_us: None,
+        device_clock: DeviceClock::default(),
         link_errors: 0,
         last_status: Instant::now(),
         live_times: a.replay.is_none(),

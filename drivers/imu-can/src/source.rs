@@ -44,7 +44,7 @@ pub trait FrameSource {
 
 impl FrameSource for LiveCan {
     fn poll(&mut self) -> SourceEvent {
-        match self.next_frame(crate::clock::monotonic_us) {
+        match self.next_frame(|| ldvnav_ipc::monotonic_ns() / 1000) {
             Ok(Some(f)) => SourceEvent::Frame(f),
             // The read already waited up to its timeout.
             Ok(None) => SourceEvent::Idle(Duration::ZERO),

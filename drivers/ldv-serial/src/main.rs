@@ -4,6 +4,7 @@
 #![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
+use driver_common::DeviceClock;
 use ldv_serial::capture::{CaptureReader, CaptureWriter};
 use ldv_serial::proto::status;
 use ldv_serial::source::{ByteEvent, ByteSource, CaptureReplay, SerialLive};
@@ -99,8 +100,7 @@ struct Shell {
     framer: Framer,
     ldv: EventPublisher<LdvSample>,
     status: EventPublisher<DriverStatus>,
-    epoch_us: u64,
-    last_dev: Option<u32>,
+    device_clock: DeviceClock,
     link_errors: u64,
     last_status: Instant,
 }
@@ -111,12 +111,7 @@ impl Shell {
             let Some(d) = self.framer.push(b) else {
                 continue;
             };
-            if let Some(last) = self.last_dev {
-                if d.frame.device_t_us < last {
-                    self.epoch_us += 1 << 32;
-                }
-            }
-            self.last_dev = Some(d.frame.device_t_us);
+            let dev = self.device_clock.unwrap(d.frame.device_t_us);
             let mut flags = 0;
             if d.frame.status & status::VALID != 0 {
                 flags |= ldv_flags::VALID;
@@ -127,7 +122,6 @@ impl Shell {
             if d.after_gap {
                 flags |= ldv_flags::AFTER_GAP;
             }
-            let dev = self.epoch_us + u64::from(d.frame.device_t_us);
             self.ldv.publish(|seq| LdvSample {
                 schema: SCHEMA_VERSION,
                 flags,
@@ -186,8 +180,7 @@ fn run(a: &RunArgs) -> Result<()> {
         framer: Framer::new(),
         ldv: EventPublisher::open(&node)?,
         status: EventPublisher::open(&node)?,
-        epoch_us: 0,
-        last_dev: None,
+        device_clock: DeviceClock::default(),
         link_errors: 0,
         last_status: Instant::now(),
     };
