@@ -9,7 +9,7 @@ tmp=$(mktemp -d); trap 'kill $pids 2>/dev/null || true; rm -rf "$tmp"' EXIT
 printf '[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\n' > "$tmp/f.toml"
 export LDVNAV_IPC_PREFIX="idle$$_"
 "$bin/fusiond" --config "$tmp/f.toml" >/dev/null 2>&1 & f=$!
-"$bin/deadreckond" --config "$tmp/f.toml" >/dev/null 2>&1 & d=$!
+"$bin/deadreckond" >/dev/null 2>&1 & d=$!
 "$bin/loggerd" --dir "$tmp/log" >/dev/null 2>&1 & l=$!
 pids="$f $d $l"
 sleep 2

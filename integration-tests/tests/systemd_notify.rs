@@ -11,11 +11,8 @@ use std::time::Duration;
 fn services_speak_sd_notify() {
     let dir = tempfile::tempdir().unwrap();
     let conf = dir.path().join("fusiond.toml");
-    std::fs::write(
-        &conf,
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\n",
-    )
-    .unwrap();
+    let fc = fusiond::config::FusionConfig::at_site(28.2, 112.9, 50.0, 900.0);
+    std::fs::write(&conf, fc.to_toml()).unwrap();
     let c = conf.to_string_lossy().into_owned();
     let logs = dir.path().join("log").to_string_lossy().into_owned();
     let mut sys = System::new(
@@ -26,7 +23,7 @@ fn services_speak_sd_notify() {
     .unwrap();
     let cases: [(&str, Vec<&str>); 3] = [
         ("fusiond", vec!["--config", &c]),
-        ("deadreckond", vec!["--config", &c]),
+        ("deadreckond", vec![]),
         ("loggerd", vec!["--dir", &logs]),
     ];
     // 1 s watchdog: a ping is due every 0.5 s.

@@ -29,17 +29,14 @@ pub fn prepare(dir: &Path, profile: &Profile, seed: u64, static_s: f64) -> Drive
     let (candump, capture) = ldvnav::replay::encode_recording(dir, &rec).unwrap();
     let calibration = dir.join("calibration.json");
     let config = dir.join("fusiond.toml");
-    std::fs::write(
-        &config,
-        format!(
-            "[site]\nlat_deg = {}\nlon_deg = {}\nh_m = {}\nstatic_s = {static_s}\n[calibration]\npath = \"{}\"\nsave_period_s = 5.0\n",
-            cfg.start.lat_rad.to_degrees(),
-            cfg.start.lon_rad.to_degrees(),
-            cfg.start.h_m,
-            s(&calibration)
-        ),
-    )
-    .unwrap();
+    let (lat, lon) = (
+        cfg.start.lat_rad.to_degrees(),
+        cfg.start.lon_rad.to_degrees(),
+    );
+    let mut fc = fusiond::config::FusionConfig::at_site(lat, lon, cfg.start.h_m, static_s);
+    fc.calibration.path = calibration.clone();
+    fc.calibration.save_period_s = 5.0;
+    std::fs::write(&config, fc.to_toml()).unwrap();
     Drive {
         rec,
         candump,

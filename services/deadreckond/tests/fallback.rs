@@ -18,10 +18,7 @@ const STOP_S: f64 = 120.0;
 const RESTART_S: f64 = 150.0;
 
 fn config() -> FusionConfig {
-    FusionConfig::from_toml(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 30.0\n",
-    )
-    .unwrap()
+    FusionConfig::at_site(28.2, 112.9, 50.0, 30.0)
 }
 
 /// Horizontal distance between a DR output and the truth, m.

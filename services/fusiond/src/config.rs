@@ -8,11 +8,11 @@ use nav_core::preset::FilterModel;
 use nav_core::settings::NavSettings;
 use nav_core::spec::SensorSpec;
 use nav_core::Geodetic;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Where the vehicle stands for its static alignment.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Site {
     /// Latitude, deg.
@@ -27,7 +27,7 @@ pub struct Site {
 }
 
 /// Filter settings.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Filter {
     /// "realistic" (default), "paper" (alias "carrier-centre") or "traditional".
@@ -39,8 +39,10 @@ pub struct Filter {
     /// The paper's small-angle misalignment `I - [phi x]` instead of the exact rotation.
     pub small_angle: bool,
     /// Lateral NHC noise (the realistic model's floor), m/s; default the model's.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub nhc_sigma_lat_mps: Option<f64>,
     /// Vertical NHC noise, m/s; default the model's.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub nhc_sigma_up_mps: Option<f64>,
     /// NIS gate (3 dof).
     pub gate_nis: f64,
@@ -49,7 +51,7 @@ pub struct Filter {
 }
 
 /// Input timing (docs/services.md, "Input order" and "Gaps").
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Timing {
     /// Longest an IMU epoch waits for a late LDV reading, ms.
@@ -73,7 +75,7 @@ pub struct Timing {
 }
 
 /// Outputs.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Output {
     /// Publish the navigation state every Nth IMU epoch.
@@ -82,7 +84,7 @@ pub struct Output {
 
 /// The IMU's data sheet (1 sigma), for the realistic model's IMU states
 /// and bias drift (docs/services.md, `[imu]`).
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImuSection {
     /// Gyro scale factor, ppm.
@@ -102,7 +104,7 @@ pub struct ImuSection {
 }
 
 /// The LDV's timing (docs/services.md, `[ldv]`).
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct LdvSection {
     /// Averaging window, ms.
@@ -163,7 +165,7 @@ impl FusionConfig {
 }
 
 /// Calibration persistence.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Persistence {
     /// Calibration file (loaded as the prior, saved periodically and at exit); empty: none.
@@ -173,7 +175,7 @@ pub struct Persistence {
 }
 
 /// The whole file.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FusionConfig {
     /// Static start site.
@@ -264,6 +266,31 @@ fn positive(field: &str, x: f64) -> Result<(), FusionError> {
 }
 
 impl FusionConfig {
+    /// Every default, at the site (lat, lon deg, h m) with a static
+    /// alignment of `static_s`: what tests and tools start from instead of
+    /// formatting TOML by hand.
+    pub fn at_site(lat_deg: f64, lon_deg: f64, h_m: f64, static_s: f64) -> Self {
+        Self {
+            site: Site {
+                lat_deg,
+                lon_deg,
+                h_m,
+                static_s,
+            },
+            filter: Filter::default(),
+            timing: Timing::default(),
+            output: Output::default(),
+            calibration: Persistence::default(),
+            imu: ImuSection::default(),
+            ldv: LdvSection::default(),
+        }
+    }
+
+    /// The file's text (every field written out; `from_toml` reads it back equal).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("every field of the configuration is representable in TOML")
+    }
+
     /// Parse TOML text; errors name the field.
     pub fn from_toml(text: &str) -> Result<Self, FusionError> {
         let c: Self = toml::from_str(text).map_err(|e| bad("file", e.message().to_string()))?;

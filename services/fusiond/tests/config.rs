@@ -82,3 +82,23 @@ fn the_file_and_the_cli_build_the_same_navigator() {
     assert!(!file.ldv.meas.exact_rotation && file.ldv.meas.slip_state);
     assert_eq!(file.ins.coarse_s, 20.0);
 }
+
+/// A configuration written out reads back equal (what the demo and the
+/// tests write instead of formatting TOML by hand), with every field.
+#[test]
+fn a_written_configuration_reads_back_equal() {
+    let mut c = FusionConfig::at_site(28.2, 112.9, 50.0, 55.0);
+    c.filter.nhc_sigma_up_mps = Some(0.03);
+    c.calibration.path = "/var/lib/ldvnav/calibration.json".into();
+    let text = c.to_toml();
+    assert_eq!(FusionConfig::from_toml(&text).unwrap(), c);
+    assert!(
+        text.contains("[timing]") && text.contains("[imu]") && text.contains("nhc_sigma_up_mps")
+    );
+    // The defaults at the site are what a file with only [site] gives.
+    let site_only = format!("{SITE}static_s = 55.0\n");
+    assert_eq!(
+        FusionConfig::from_toml(&site_only).unwrap(),
+        FusionConfig::at_site(28.2, 112.9, 50.0, 55.0)
+    );
+}

@@ -58,10 +58,7 @@ fn navs(out: &[Out]) -> Vec<ldvnav_types::NavStateMsg> {
 #[test]
 fn outages_gaps_and_bad_samples() {
     let rec = simulate(&drives::short_drive(30.0, 30.0), &SimConfig::paper(4));
-    let cfg = FusionConfig::from_toml(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 25.0\n",
-    )
-    .unwrap();
+    let cfg = FusionConfig::at_site(28.2, 112.9, 50.0, 25.0);
     let mut feed = Feed {
         rec: &rec,
         f: Fusion::new(&cfg, None).unwrap(),

@@ -14,10 +14,7 @@ mod common;
 const T0_US: u64 = 5_000_000;
 
 fn config(static_s: f64) -> FusionConfig {
-    FusionConfig::from_toml(&format!(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = {static_s}\n"
-    ))
-    .unwrap()
+    FusionConfig::at_site(28.2, 112.9, 50.0, static_s)
 }
 
 /// Feed with arrival time = sample time + latency (IMU jitter by index).
@@ -141,10 +138,8 @@ fn an_ldv_clock_behind_the_imu_is_estimated_not_dropped() {
         l.device_t_us -= 150_000;
         l.t_ns -= 150_000_000;
     }
-    let cfg = FusionConfig::from_toml(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 55.0\n[ldv]\ndelay_sigma_ms = 200.0\n",
-    )
-    .unwrap();
+    let mut cfg = FusionConfig::at_site(28.2, 112.9, 50.0, 55.0);
+    cfg.ldv.delay_sigma_ms = 200.0;
     // Arrival 2 ms after the true time: 152 ms after the LDV's own stamp.
     let (f, out) = run_engine(&cfg, &imu, &ldv, 152_000);
     let vels = out.iter().filter(|o| matches!(o, Out::Velocity(_))).count();

@@ -32,10 +32,7 @@ struct Run {
 impl Run {
     /// An engine navigating at K_NAV.
     fn navigating() -> Self {
-        let cfg = FusionConfig::from_toml(
-            "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 25.0\n",
-        )
-        .unwrap();
+        let cfg = FusionConfig::at_site(28.2, 112.9, 50.0, 25.0);
         let mut r = Run {
             f: Fusion::new(&cfg, None).unwrap(),
             next_ldv: 0,

@@ -14,10 +14,7 @@ static GLOBAL: count_alloc::Counting = count_alloc::Counting;
 #[test]
 fn engine_hot_path_allocates_nothing() {
     let rec = simulate(&drives::short_drive(30.0, 30.0), &SimConfig::paper(5));
-    let cfg = FusionConfig::from_toml(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 25.0\n",
-    )
-    .unwrap();
+    let cfg = FusionConfig::at_site(28.2, 112.9, 50.0, 25.0);
     let mut f = Fusion::new(&cfg, None).unwrap();
     let (imu, ldv) = common::samples(&rec, 1_000_000);
     let mut j = 0;

@@ -65,10 +65,7 @@ fn replay(
         }))
         .collect();
     ev.sort_by_key(|e| e.0);
-    let cfg = FusionConfig::from_toml(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 55.0\n",
-    )
-    .unwrap();
+    let cfg = FusionConfig::at_site(28.2, 112.9, 50.0, 55.0);
     let mut f = Fusion::new(&cfg, None).unwrap();
     let (mut qi, mut ql) = (VecDeque::new(), VecDeque::new());
     let stall_ns = stall.map(|(a, d)| {

@@ -12,10 +12,7 @@ mod common;
 const T0_US: u64 = 5_000_000;
 
 fn engine() -> Fusion {
-    let cfg = FusionConfig::from_toml(
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 30.0\n",
-    )
-    .unwrap();
+    let cfg = FusionConfig::at_site(28.2, 112.9, 50.0, 30.0);
     Fusion::new(&cfg, None).unwrap()
 }
 

@@ -86,10 +86,8 @@ fn main() -> anyhow::Result<()> {
     let prefix = sys.prefix().to_string();
     let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
     let conf = dir.path().join("f.toml");
-    std::fs::write(
-        &conf,
-        "[site]\nlat_deg = 28.2\nlon_deg = 112.9\nh_m = 50.0\nstatic_s = 55.0\n",
-    )?;
+    let fc = fusiond::config::FusionConfig::at_site(28.2, 112.9, 50.0, 55.0);
+    std::fs::write(&conf, fc.to_toml())?;
     sys.spawn("fusiond", "fusiond", &["--config", &s(&conf)], true)?;
 
     let me = node(&IpcSettings {

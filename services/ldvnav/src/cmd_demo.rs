@@ -34,16 +34,15 @@ pub struct Args {
 
 /// fusiond's configuration for a recording that starts with `static_s` at rest.
 pub fn fusiond_toml(cfg: &SimConfig, static_s: f64, calibration: &Path) -> String {
-    format!(
-        "# written by ldvnav demo\n[site]\nlat_deg = {}\nlon_deg = {}\nh_m = {}\n\
-         # fusiond starts aligning once it sees the vehicle at rest (0.5 s window)\nstatic_s = {}\n\
-         [calibration]\npath = \"{}\"\nsave_period_s = 10.0\n",
+    let (lat, lon) = (
         cfg.start.lat_rad.to_degrees(),
         cfg.start.lon_rad.to_degrees(),
-        cfg.start.h_m,
-        static_s - 1.0,
-        calibration.display()
-    )
+    );
+    // fusiond starts aligning once it sees the vehicle at rest (0.5 s window).
+    let mut c = fusiond::config::FusionConfig::at_site(lat, lon, cfg.start.h_m, static_s - 1.0);
+    c.calibration.path = calibration.to_path_buf();
+    c.calibration.save_period_s = 10.0;
+    format!("# written by ldvnav demo\n{}", c.to_toml())
 }
 
 /// Wall time a replay's subscriber buffers ride out, s.

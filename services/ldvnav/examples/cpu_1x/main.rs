@@ -59,16 +59,13 @@ fn main() -> anyhow::Result<()> {
     let (mut sys, cd, cap) = ldvnav::replay::bench_system(dir.path(), "ldvcpu", &rec)?;
     let s = |p: &std::path::Path| p.to_string_lossy().into_owned();
     let conf = dir.path().join("f.toml");
-    std::fs::write(
-        &conf,
-        format!(
-            "[site]\nlat_deg = {}\nlon_deg = {}\nh_m = {}\nstatic_s = 35.0\n[calibration]\npath = \"{}\"\n",
-            cfg.start.lat_rad.to_degrees(),
-            cfg.start.lon_rad.to_degrees(),
-            cfg.start.h_m,
-            s(&dir.path().join("cal.json"))
-        ),
-    )?;
+    let (lat, lon) = (
+        cfg.start.lat_rad.to_degrees(),
+        cfg.start.lon_rad.to_degrees(),
+    );
+    let mut fc = fusiond::config::FusionConfig::at_site(lat, lon, cfg.start.h_m, 35.0);
+    fc.calibration.path = dir.path().join("cal.json");
+    std::fs::write(&conf, fc.to_toml())?;
     let log = dir.path().join("log");
     sys.spawn("loggerd", "loggerd", &["--dir", &s(&log)], true)?;
     sys.spawn("fusiond", "fusiond", &["--config", &s(&conf)], true)?;
