@@ -66,6 +66,10 @@ pub fn start(sys: &mut System, d: &Drive, speed: f64) -> DriveReplay {
 
 /// [`start`] with the logger's fsync period.
 pub fn start_with(sys: &mut System, d: &Drive, speed: f64, fsync_ms: u64) -> DriveReplay {
+    // Subscriber buffers for half a second of wall time at this pace, as
+    // the demo's: a logger fsync must not cost samples (400 = 0.1 s at 20x).
+    let buffer = ldvnav::replay::replay_buffer(speed, 200.0);
+    sys.set_env("LDVNAV_IPC_BUFFER", &buffer.to_string());
     sys.spawn(
         "loggerd",
         "loggerd",

@@ -45,19 +45,6 @@ pub fn fusiond_toml(cfg: &SimConfig, static_s: f64, calibration: &Path) -> Strin
     format!("# written by ldvnav demo\n{}", c.to_toml())
 }
 
-/// Wall time a replay's subscriber buffers ride out, s.
-const REPLAY_STALL_S: f64 = 0.5;
-
-/// Subscriber buffer for a replay at `speed` of an IMU at `imu_hz`: at
-/// least the live default, enough for [`REPLAY_STALL_S`] of wall time.
-pub fn replay_buffer(speed: f64, imu_hz: f64) -> usize {
-    let want = (REPLAY_STALL_S * imu_hz * speed).ceil() as usize;
-    want.clamp(
-        ldvnav_ipc::SUBSCRIBER_BUFFER,
-        *ldvnav_ipc::BUFFER_RANGE.end(),
-    )
-}
-
 pub fn run(a: &Args) -> Result<()> {
     ensure!(a.speed > 0.0 && a.speed.is_finite(), "--speed must be > 0");
     let wall = Instant::now();
@@ -109,7 +96,7 @@ pub fn run(a: &Args) -> Result<()> {
     // Subscriber buffers that hold REPLAY_STALL_S of IMU samples at this
     // pace (5000 at 50x, 10 kHz): a VM stalling fusiond for a few 100 ms
     // must not cost the drive. Live, 400 (2 s at 200 Hz).
-    let buffer = replay_buffer(a.speed, cfg.imu_rate_hz);
+    let buffer = ldvnav::replay::replay_buffer(a.speed, cfg.imu_rate_hz);
     sys.set_env("LDVNAV_IPC_BUFFER", &buffer.to_string());
     sys.spawn("loggerd", "loggerd", &["--dir", &p(&log_dir)], true)?;
     sys.spawn("fusiond", "fusiond", &["--config", &p(&conf)], true)?;

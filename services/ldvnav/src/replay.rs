@@ -119,3 +119,16 @@ pub fn encode_recording(
     crate::encode::ldv_to_capture(&ldv_csv, &cap, 460_800)?;
     Ok((cd, cap))
 }
+
+/// Wall time a replay's subscriber buffers ride out, s.
+const REPLAY_STALL_S: f64 = 0.5;
+
+/// Subscriber buffer for a replay at `speed` of an IMU at `imu_hz`: at
+/// least the live default, enough for [`REPLAY_STALL_S`] of wall time.
+pub fn replay_buffer(speed: f64, imu_hz: f64) -> usize {
+    let want = (REPLAY_STALL_S * imu_hz * speed).ceil() as usize;
+    want.clamp(
+        ldvnav_ipc::SUBSCRIBER_BUFFER,
+        *ldvnav_ipc::BUFFER_RANGE.end(),
+    )
+}
