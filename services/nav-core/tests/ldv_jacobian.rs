@@ -8,6 +8,8 @@ use nav_core::ldv_meas::{measure, misalignment, MeasInput, MeasOptions};
 use nav_core::rotation::{c_nb_from_euler, rotvec_to_mat, Euler};
 use nav_core::{earth, Vec3};
 
+mod common;
+
 type X = SVector<f64, { idx::N }>;
 
 struct Truth {
@@ -21,12 +23,6 @@ struct Truth {
 
 fn truth(opt: &MeasOptions) -> Truth {
     let cal = LdvCalibration {
-        dk: -3e-4,
-        phi_x: 0.324f64.to_radians(),
-        phi_z: (-0.832f64).to_radians(),
-        l_bg_m: Vec3::new(0.05, -0.70, 0.26),
-        l_mg_x: 0.99,
-        l_mg_z: 0.18,
         slip: if opt.slip_state {
             0.2f64.to_radians()
         } else {
@@ -45,6 +41,7 @@ fn truth(opt: &MeasOptions) -> Truth {
         pitch_centre: if opt.car_states { 1.1 } else { 0.0 },
         roll_gain: if opt.car_states { 0.01 } else { 0.0 },
         roll_axis_right: if opt.car_states { 0.02 } else { 0.0 },
+        ..common::jacobian_cal()
     };
     let c_nb = c_nb_from_euler(&Euler::from_deg(1.5, -2.0, 35.0));
     let w_ie_n = earth::w_ie_n(28.2f64.to_radians());

@@ -5,7 +5,7 @@
 //! states' coupling (L.22), against one strapdown epoch run with and without
 //! the IMU error.
 use nav_core::calib::LdvCalibration;
-use nav_core::history::History;
+use nav_core::history::{History, InsWindow};
 use nav_core::idx;
 use nav_core::imu_scale::ImuScale;
 use nav_core::ldv_filter::LdvFilterConfig;
@@ -14,6 +14,8 @@ use nav_core::mech::Strapdown;
 use nav_core::rotation::{c_nb_from_euler, mat_to_rotvec, Euler};
 use nav_core::small_rotation::quat_exp;
 use nav_core::{Geodetic, ImuIncrement, Mat3, NavState, Vec3};
+
+mod common;
 
 /// A car speeding up along a curve whose yaw rate grows linearly:
 /// `v_n = (0.3 + 0.5 t, 8 + 2 t, 0.05)`, yaw rate `0.2 + 0.1 t`.
@@ -34,11 +36,11 @@ fn history() -> History {
     h
 }
 
-fn residual(h: &History, tau: f64, half: f64, y: f64, cal: &LdvCalibration) -> (Vec3, Mat3) {
-    let w = h.window(tau, half).unwrap();
-    let c_nb = w.q_nb.to_rotation_matrix().into_inner();
-    let inp = MeasInput {
-        c_nb,
+/// The measurement's input from a window of the epoch history (no Earth
+/// rate, no car-state accelerations: the time columns only).
+fn meas_input(w: &InsWindow, y: f64) -> MeasInput {
+    MeasInput {
+        c_nb: w.q_nb.to_rotation_matrix().into_inner(),
         v_n: w.v_n,
         w_eb_b: w.w_ib_b,
         w_ie_n: Vec3::zeros(),
@@ -46,39 +48,24 @@ fn residual(h: &History, tau: f64, half: f64, y: f64, cal: &LdvCalibration) -> (
         accel_fwd_mps2: 0.0,
         accel_lat_lp_mps2: [0.0; 2],
         accel_fwd_lp_mps2: [0.0; 2],
-    };
-    let m = measure(&inp, cal, &LdvFilterConfig::default().meas);
+    }
+}
+
+fn residual(h: &History, tau: f64, half: f64, y: f64, cal: &LdvCalibration) -> (Vec3, Mat3) {
+    let w = h.window(tau, half).unwrap();
+    let m = measure(&meas_input(&w, y), cal, &LdvFilterConfig::default().meas);
     (m.z, m.c_nm)
 }
 
 #[test]
 fn delay_and_clock_rate_columns_match_finite_differences() {
     let h = history();
-    let cal = LdvCalibration {
-        dk: -3e-4,
-        phi_x: 0.324f64.to_radians(),
-        phi_z: (-0.832f64).to_radians(),
-        l_bg_m: Vec3::new(0.05, -0.70, 0.26),
-        l_mg_x: 0.99,
-        l_mg_z: 0.18,
-        ..LdvCalibration::default()
-    };
+    let cal = common::jacobian_cal();
     let opt = LdvFilterConfig::default().meas;
     let (tau, half, y, dt_ref) = (0.25, 0.02, 9.0, 120.0);
     // Analytic columns at tau.
     let w = h.window(tau, half).unwrap();
-    let c_nb = w.q_nb.to_rotation_matrix().into_inner();
-    let inp = MeasInput {
-        c_nb,
-        v_n: w.v_n,
-        w_eb_b: w.w_ib_b,
-        w_ie_n: Vec3::zeros(),
-        reading_mps: y,
-        accel_fwd_mps2: 0.0,
-        accel_lat_lp_mps2: [0.0; 2],
-        accel_fwd_lp_mps2: [0.0; 2],
-    };
-    let mut m = measure(&inp, &cal, &opt);
+    let mut m = measure(&meas_input(&w, y), &cal, &opt);
     let mis = misalignment(cal.phi_x, cal.phi_z, opt.exact_rotation);
     set_time_columns(&mut m, &w.acc_n, &(mis[3] * w.w_dot_b), dt_ref);
     // Numerical: the forward row (m axes) of dZ/dtau, the reading held.

@@ -7,6 +7,20 @@ use nav_core::navigator::{Navigator, NavigatorConfig, NavigatorState};
 use nav_core::InsConfig;
 use nav_sim::{replay::replay, Recording, SimConfig};
 
+/// The paper's calibration (Table 1) with a 5 cm forward lever arm of O_b,
+/// so that every column of the Jacobian tests is exercised.
+pub fn jacobian_cal() -> nav_core::calib::LdvCalibration {
+    nav_core::calib::LdvCalibration {
+        dk: -3e-4,
+        phi_x: 0.324f64.to_radians(),
+        phi_z: (-0.832f64).to_radians(),
+        l_bg_m: nav_core::Vec3::new(0.05, -0.70, 0.26),
+        l_mg_x: 0.99,
+        l_mg_z: 0.18,
+        ..Default::default()
+    }
+}
+
 /// Names in state order.
 pub const NAMES: [&str; 8] = [
     "phi_x", "phi_z", "dk", "l_bg_x", "l_bg_y", "l_bg_z", "l_mg_x", "l_mg_z",
