@@ -10,7 +10,8 @@ use crate::history::History;
 use crate::idx;
 use crate::ldv_filter::{LdvFilter, LdvOutcome, XVec};
 use crate::ldv_meas::{
-    measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S, SLIP_BASIS_S,
+    measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S, PITCH_INPUT_S,
+    SLIP_BASIS_S,
 };
 use crate::mech::Strapdown;
 use crate::navigator::{CompensatedVelocity, LdvSample};
@@ -65,6 +66,8 @@ pub(crate) struct Aided {
     pub(crate) velocity: CompensatedVelocity,
     pub(crate) lat_lp: LowPasses<2>,
     pub(crate) fwd_lp: LowPasses<3>,
+    /// The forward acceleration's input low-pass of the pitch basis (L.3b).
+    pub(crate) fwd_in: LowPasses<1>,
 }
 
 /// Whether a reading can be used now.
@@ -146,7 +149,17 @@ impl Aided {
         let v_g_fwd =
             l.speed_mps / (1.0 + cal.dk) - (w_em_m[2] * cal.l_mg_x - w_em_m[0] * cal.l_mg_z);
         let accel_lat_lp_mps2 = a.lat_lp.push(tau, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
-        let [f0, f1, f2] = a.fwd_lp.push(tau, accel_fwd_raw, &PITCH_BASIS_S);
+        // (L.3b) the realistic model's pitch input first passes a low-pass of
+        // PITCH_INPUT_S: what the IMU measures at 1-2 Hz is mostly the
+        // body's own pitch oscillation about its pitch centre (road), whose
+        // vertical velocity `-v theta` is in phase with it; fitted as squat
+        // it biased phi_x by +0.8 sigma on average (errors in variables).
+        let accel_fwd_in = if meas.car_states {
+            a.fwd_in.push(tau, accel_fwd_raw, &[PITCH_INPUT_S])[0]
+        } else {
+            accel_fwd_raw
+        };
+        let [f0, f1, f2] = a.fwd_lp.push(tau, accel_fwd_in, &PITCH_BASIS_S);
         let (accel_fwd_mps2, accel_fwd_lp_mps2) = (f0, [f1, f2]);
         let inp = MeasInput {
             c_nb,

@@ -23,6 +23,11 @@ pub const SLIP_BASIS_S: [f64; 2] = [0.15, 0.5];
 /// damping 0.3-0.6) to about 2 % at the rates of a car's accelerations.
 pub const PITCH_BASIS_S: [f64; 3] = [0.03, 0.1, 0.3];
 
+/// Time constant of the low-pass the forward acceleration passes before the
+/// pitch basis in the realistic model, s (L.3b): it keeps the body's own
+/// 1-2 Hz pitch oscillation (road) out of the squat's input.
+pub const PITCH_INPUT_S: f64 = 0.1;
+
 /// 3 x N measurement matrix.
 pub type HMat = SMatrix<f64, 3, { idx::N }>;
 

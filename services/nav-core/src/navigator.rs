@@ -137,6 +137,7 @@ impl Navigator {
                     velocity: CompensatedVelocity::default(),
                     lat_lp: LowPasses::new(),
                     fwd_lp: LowPasses::new(),
+                    fwd_in: LowPasses::new(),
                 });
                 self.queue = [None; QUEUE];
             }

@@ -1,4 +1,4 @@
-//! Colour-aware noise of the three LDV/NHC rows, eq. (L.10a)-(L.10d) of
+//! Colour-aware noise of the three LDV/NHC rows, eq. (L.10a)-(L.10e) of
 //! `docs/ldv-filter.md`: a real car's NHC violations (suspension modes, slip
 //! transients, road noise) are correlated over tenths of a second to
 //! seconds, but arrive at 100 Hz. Fused as white noise they make sigma
@@ -30,6 +30,15 @@ pub struct RowNoiseConfig {
     pub max_factor: f64,
     /// Blocks of a length before its ratio is used.
     pub min_blocks: u32,
+    /// Prior correlation factor of the NHC rows (L.10e): what a real car's
+    /// NHC violations are like, averaged with the first measured blocks of
+    /// this car (10 = correlated over about 50 ms at 100 Hz; the family of
+    /// cars measures 3-15). The LDV row's prior is 1 (white, the data
+    /// sheet's noise).
+    pub prior_factor_nhc: f64,
+    /// Weight of that prior in blocks of each length; they count towards
+    /// `min_blocks`.
+    pub prior_blocks: u32,
 }
 
 impl Default for RowNoiseConfig {
@@ -42,6 +51,8 @@ impl Default for RowNoiseConfig {
             long_window_s: 400.0,
             max_factor: 1000.0,
             min_blocks: 10,
+            prior_factor_nhc: 10.0,
+            prior_blocks: 3,
         }
     }
 }
@@ -80,30 +91,43 @@ struct Blocks {
     acc_h: [f64; 3],
     acc_n: u32,
     acc_t0: f64,
+    /// Blocks closed (full enough).
     blocks: u64,
+    /// Blocks that entered each row's averages, the prior's included (L.10e).
+    used: [u64; 3],
 }
 
 impl Blocks {
-    fn new(len_s: f64, window_s: f64) -> Self {
+    /// Blocks of `len_s` averaged over `window_s`, starting from the prior
+    /// (L.10e): white variance `floor`, correlation factor `factor`, worth
+    /// `prior_blocks` blocks.
+    fn new(
+        len_s: f64,
+        window_s: f64,
+        floor: &[f64; 3],
+        factor: &[f64; 3],
+        prior_blocks: u32,
+    ) -> Self {
         Self {
             len_s,
             window_s,
-            mean_sq: [0.0; 3],
-            white: [0.0; 3],
+            mean_sq: std::array::from_fn(|i| factor[i] * floor[i]),
+            white: *floor,
             acc_r: [0.0; 3],
             acc_r2: [0.0; 3],
             acc_h: [0.0; 3],
             acc_n: 0,
             acc_t0: f64::NAN,
             blocks: 0,
+            used: [u64::from(prior_blocks); 3],
         }
     }
 
-    fn push(&mut self, t_s: f64, gap: bool, r: &[f64; 3], hph: &[f64; 3]) {
+    fn push(&mut self, t_s: f64, gap: bool, r: &[f64; 3], hph: &[f64; 3], floor: &[f64; 3]) {
         // A NaN start (no block yet) also opens a block.
         let inside = (t_s - self.acc_t0) < self.len_s;
         if gap || !inside {
-            self.close();
+            self.close(floor);
             self.acc_t0 = t_s;
         }
         for i in 0..3 {
@@ -115,19 +139,29 @@ impl Blocks {
     }
 
     /// A block ends: its batch mean feeds (L.10b). Blocks with fewer than
-    /// half the samples of a full one at 100 Hz (cut by a gap) are dropped.
-    fn close(&mut self) {
+    /// half the samples of a full one at 100 Hz (cut by a gap) are dropped;
+    /// so is, per row, a block whose state part `n h` exceeds both the row's
+    /// configured variance `floor` and the noise part measured so far
+    /// (L.10e).
+    #[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
+    fn close(&mut self, floor: &[f64; 3]) {
         let n = f64::from(self.acc_n);
         if n >= 0.5 * self.len_s * 100.0 {
             let b = 1.0 / (self.window_s / self.len_s).max(1.0);
-            let w = if self.blocks == 0 { 1.0 } else { b };
             for i in 0..3 {
                 let m = self.acc_r[i] / n;
                 let h = self.acc_h[i] / n;
+                if n * h > floor[i].max(self.mean_sq[i]) {
+                    continue;
+                }
                 // The state part is the same in every sample of a block (its
                 // error is constant there): n m^2 holds n h of it.
                 let ms = (n * m * m - n * h).max(0.0);
                 let white = (self.acc_r2[i] / n - h).max(0.0);
+                self.used[i] += 1;
+                // A running mean (with the prior's weight) until the window
+                // is full, then the moving one (L.10e).
+                let w = (1.0 / self.used[i] as f64).max(b);
                 self.mean_sq[i] += w * (ms - self.mean_sq[i]);
                 self.white[i] += w * (white - self.white[i]);
             }
@@ -171,15 +205,25 @@ pub struct RowNoise {
 impl RowNoise {
     /// New, with the configured white sigmas of the rows (lateral, forward, vertical).
     pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3]) -> Self {
+        let floor = sigma.map(|s| s * s);
+        let f = cfg.prior_factor_nhc;
+        let prior = [f, 1.0, f];
         Self {
             cfg,
-            floor: sigma.map(|s| s * s),
-            white: [0.0; 3],
+            floor,
+            // (L.10e) the rows start at their configured noise.
+            white: floor,
             nis: [1.0; 3],
             r_used: [0.0; 3],
             scales: [
-                Blocks::new(cfg.block_s, cfg.window_s),
-                Blocks::new(cfg.long_block_s, cfg.long_window_s),
+                Blocks::new(cfg.block_s, cfg.window_s, &floor, &prior, cfg.prior_blocks),
+                Blocks::new(
+                    cfg.long_block_s,
+                    cfg.long_window_s,
+                    &floor,
+                    &prior,
+                    cfg.prior_blocks,
+                ),
             ],
             last_t: f64::NAN,
             seen: 0,
@@ -211,7 +255,7 @@ impl RowNoise {
     pub fn measured_factor(&self, i: usize) -> f64 {
         let mut f: f64 = 1.0;
         for b in &self.scales {
-            if b.blocks >= u64::from(self.cfg.min_blocks) {
+            if b.used[i] >= u64::from(self.cfg.min_blocks) {
                 let den = b.white[i].max(1e-3 * self.floor[i]).max(1e-12);
                 f = f.max(b.mean_sq[i] / den);
             }
@@ -238,14 +282,22 @@ impl RowNoise {
         let a = 1.0 / (self.cfg.window_s * 100.0).max(1.0);
         let w = if self.seen == 0 { 1.0 } else { a };
         for i in 0..3 {
-            self.white[i] += w * ((rc[i] * rc[i] - hph[i]) - self.white[i]);
+            // (L.10e) the white variance only from residuals whose state
+            // part is below the row's configured variance: before the
+            // states settle, `r^2 - hph` is the noise of a large number
+            // minus a large number, mostly negative, and an average over
+            // minutes would remember it for minutes.
+            if hph[i] <= self.floor[i] {
+                self.white[i] += a * ((rc[i] * rc[i] - hph[i]) - self.white[i]);
+            }
             self.nis[i] += w * (rc[i] * rc[i] / s[i] - self.nis[i]);
             self.r_used[i] += w * ((s[i] - hph[i]) - self.r_used[i]);
         }
         // More than 0.2 s since the last reading, or the first one (NaN).
         let gap = (t_s - self.last_t).is_nan() || t_s - self.last_t > 0.2;
+        let floor = self.floor;
         for b in &mut self.scales {
-            b.push(t_s, gap, &rc, hph);
+            b.push(t_s, gap, &rc, hph, &floor);
         }
         self.last_t = t_s;
         self.seen += 1;
@@ -310,6 +362,81 @@ mod tests {
                 (f / expect - 1.0).abs() < 0.25,
                 "tau {tau}: {f} vs {expect}"
             );
+        }
+    }
+
+    /// (L.10e): residuals whose state part dwarfs the noise (the first
+    /// seconds of driving, the calibration still at its prior) must not
+    /// enter the noise statistics: `r^2 - hph` of them is mostly negative,
+    /// and averaged over minutes it held the rows at zero white noise for
+    /// 500 s of a 900 s drive.
+    #[test]
+    fn residuals_dominated_by_the_state_part_are_left_out() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let floor = 0.012;
+        let mut rn = RowNoise::new(RowNoiseConfig::default(), [floor; 3]);
+        let mut t = 0.0;
+        let mut push = |rn: &mut RowNoise, sigma: f64, hph: f64| {
+            let g: f64 = StandardNormal.sample(&mut rng);
+            let r = sigma * g;
+            rn.push(t, &[r; 3], &[hph; 3], &[hph + floor * floor; 3]);
+            t += 0.01;
+        };
+        // 3 s with a state part of 10 cm/s and a small residual.
+        for _ in 0..300 {
+            push(&mut rn, 0.01, 0.01);
+        }
+        let early = rn.report();
+        assert_eq!(early.white_sigma_mps, [floor; 3], "{early:?}");
+        // Then 60 s of 3 cm/s white residuals with a settled state.
+        for _ in 0..6000 {
+            push(&mut rn, 0.03, 1e-8);
+        }
+        let rep = rn.report();
+        for i in 0..3 {
+            assert!(
+                rep.white_sigma_mps[i] > floor && rep.white_sigma_mps[i] < 0.03,
+                "{rep:?}"
+            );
+        }
+    }
+
+    /// (L.10e): a scale's ratio is used once `min_blocks` blocks are in
+    /// its average, the prior's `prior_blocks` among them; the NHC rows'
+    /// prior then pulls the first, noisy ratios towards a real car's, and
+    /// white residuals bring the factor down as blocks accumulate.
+    #[test]
+    fn the_prior_factor_joins_the_first_blocks_and_fades() {
+        let cfg = RowNoiseConfig::default();
+        let mut rn = RowNoise::new(cfg, [0.012, 0.002, 0.012]);
+        assert_eq!([rn.factor(0), rn.factor(1), rn.factor(2)], [1.0; 3]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut k = 0u32;
+        let mut push = |rn: &mut RowNoise, n: u32| {
+            for _ in 0..n {
+                let g: f64 = StandardNormal.sample(&mut rng);
+                let r = [0.012 * g, 0.002 * g, 0.012 * g];
+                rn.push(f64::from(k) * 0.01, &r, &[0.0; 3], &[2e-4; 3]);
+                k += 1;
+            }
+        };
+        // min_blocks - prior_blocks one-second blocks closed (the next
+        // sample closes the last one).
+        let measured = cfg.min_blocks - cfg.prior_blocks;
+        push(&mut rn, 100 * measured + 1);
+        let p = f64::from(cfg.prior_blocks) / f64::from(cfg.min_blocks);
+        let expect = p * cfg.prior_factor_nhc + (1.0 - p);
+        for i in [0, 2] {
+            assert!(
+                (rn.factor(i) / expect - 1.0).abs() < 0.5,
+                "row {i}: {}",
+                rn.factor(i)
+            );
+        }
+        assert!(rn.factor(1) < 2.0, "{}", rn.factor(1));
+        push(&mut rn, 60_000);
+        for i in 0..3 {
+            assert!(rn.factor(i) < 2.0, "row {i}: {}", rn.factor(i));
         }
     }
 

@@ -8,10 +8,10 @@
 //! inside 4 sigma, at most 1 % of (quantity, run) pairs outside 3 sigma, no
 //! converged flag on an error beyond 4 sigma, no quantity over-confident on
 //! average (mean (err/sigma)^2 at most 1.5), no dk bias (mean err/sigma under
-//! 0.3), at most 2 % of readings gated; phi_x's sigma and the vertical lever
-//! arms' slight over-confidence are the open gaps, guarded at their
-//! measured levels. Drives: 5 min static + 15 min of driving (the 40-minute
-//! version is the `family` example, figures in the docs).
+//! 0.3), at most 2 % of readings gated; the vertical lever arms' slight
+//! over-confidence is the open gap, guarded at its measured level. Drives:
+//! 5 min static + 15 min of driving (the 40-minute version is the `family`
+//! example, figures in the docs).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength, RunResult};
 
@@ -47,37 +47,16 @@ fn realistic_model_is_right_and_honest_across_the_family() {
     }
     println!("{}", family::table(&all));
     let v = family::verdict(&all, false);
-    // phi_x on realistic cars is the one open gap (docs/ldv-filter.md,
-    // "Honesty by Monte-Carlo", issue #14 still open): its error stays
-    // inside the bound but its sigma is too small (the suspension pitch's
-    // residual misfit, correlated with speed, pulls the vertical row). Its
-    // sigma rules are guarded at the measured level, not claimed.
-    const PHI_X: usize = 0;
-    let known_gap = |b: &String| b.contains(": phi_x error at") || b.contains(": phi_x converged");
-    // The 3-sigma count is redone below without phi_x.
-    let mut bad: Vec<String> = v
-        .bad
-        .iter()
-        .filter(|b| !known_gap(b) && !b.contains("pairs outside 3 sigma"))
-        .cloned()
-        .collect();
-    let outside_other = all
-        .iter()
-        .flat_map(|r| (1..9).map(move |i| (r.err[i] / r.sigma[i]).abs()))
-        .filter(|z| *z > 3.0)
-        .count();
-    if outside_other as f64 > 0.01 * (8 * all.len()) as f64 {
-        bad.push(format!(
-            "{outside_other} (quantity, run) pairs besides phi_x outside 3 sigma (> 1 %)"
-        ));
-    }
+    // Every rule of the verdict (bounds, 4 sigma, converged flags, at most
+    // 1 % of the pairs outside 3 sigma, gated fraction), then the mean
+    // (err/sigma)^2 of each quantity at most 1.5 (not over-confident).
+    let mut bad = v.bad.clone();
     // l_bg_z and l_mg_z (seen only through the roll rate, bounded by the
     // roll axis's prior) are slightly over-confident on realistic cars:
-    // mean z^2 1.60 on the 30 realistic runs with the code before the time
-    // and IMU states too (measured), 1.55-1.59 over the 40 runs now. An
-    // open gap like phi_x's, guarded at 2.0 so it cannot get worse unseen.
+    // mean z^2 1.54-1.56 over the 40 runs (measured). An open gap, guarded
+    // at 2.0 so it cannot get worse unseen.
     const WEAK_Z: [usize; 2] = [5, 7];
-    for i in 1..9 {
+    for i in 0..9 {
         let limit = if WEAK_Z.contains(&i) { 2.0 } else { 1.5 };
         if v.mean_z2[i] > limit {
             bad.push(format!(
@@ -86,12 +65,6 @@ fn realistic_model_is_right_and_honest_across_the_family() {
                 v.mean_z2[i]
             ));
         }
-    }
-    if v.max_z[PHI_X] > 10.0 || v.mean_z2[PHI_X] > 8.0 {
-        bad.push(format!(
-            "KNOWN GAP got worse: phi_x max |err/sigma| {:.1} (guard 10), mean (err/sigma)^2 {:.2} (guard 8)",
-            v.max_z[PHI_X], v.mean_z2[PHI_X]
-        ));
     }
     // No dk bias (issue #14 item 5): the mean error under 0.3 sigma.
     if v.mean_z[2].abs() >= 0.3 {
@@ -110,8 +83,8 @@ fn realistic_model_is_right_and_honest_across_the_family() {
         }
     }
     println!(
-        "phi_x (known gap): max |z| {:.1}, mean z^2 {:.2}; dk mean z {:+.2}",
-        v.max_z[PHI_X], v.mean_z2[PHI_X], v.mean_z[2]
+        "phi_x: max |z| {:.1}, mean z^2 {:.2}; dk mean z {:+.2}",
+        v.max_z[0], v.mean_z2[0], v.mean_z[2]
     );
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

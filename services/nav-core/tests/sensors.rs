@@ -10,9 +10,8 @@
 //! tell from dk, (L.23)); every quantity, the delay and the clock rate
 //! inside 4 sigma; at most 1 % of pairs outside 3 sigma; no converged flag
 //! on an error beyond 4 sigma; under 2 % of readings gated on every run; no
-//! gate lock-out; ZUPTs at the stops with the engine idling. On realistic
-//! cars phi_x (guarded at 10 sigma) and l_bg_x / l_mg_x (under 4 sigma) are
-//! the vehicle tier's open gaps and left out of the 3-sigma count.
+//! gate lock-out; ZUPTs at the stops with the engine idling; realistic cars
+//! under the same rules.
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength, RunResult};
 use nav_sim::Effects;
@@ -60,41 +59,11 @@ fn real_sensors_each_alone_and_all_together() {
     let results: Vec<RunResult> = all.iter().map(|(r, _)| r.clone()).collect();
     println!("{}", family::table(&results));
     let v = family::verdict_with(&results, false, |_| 2.0);
-    // phi_x on realistic cars: the vehicle tier's open gap (issue 14).
-    const PHI_X: usize = 0;
-    let gap = |b: &String| {
-        b.contains("Realistic")
-            && (b.contains(": phi_x error at") || b.contains(": phi_x converged"))
-    };
-    let mut bad: Vec<String> = v
-        .bad
-        .iter()
-        .filter(|b| !gap(b) && !b.contains("pairs outside 3 sigma"))
-        .cloned()
-        .collect();
-    // The 3-sigma count leaves out the realistic cars' known gaps: phi_x,
-    // and l_bg_x / l_mg_x (one quantity for the data, the lateral lever
-    // arms seen through the roll rate; the vehicle tier's long run has one
-    // seed at 5.4 sigma). They stay under the 4-sigma rule above.
-    let known = |r: &RunResult, i: usize| r.car == Car::Realistic && [0, 3, 6].contains(&i);
-    let outside = results
-        .iter()
-        .flat_map(|r| {
-            (0..9)
-                .filter(move |&i| !known(r, i))
-                .map(move |i| (r.err[i] / r.sigma[i]).abs())
-        })
-        .filter(|z| *z > 3.0)
-        .count();
-    let pairs = results
-        .iter()
-        .map(|r| (0..9).filter(|&i| !known(r, i)).count())
-        .sum::<usize>();
-    if outside as f64 > 0.01 * pairs as f64 {
-        bad.push(format!(
-            "{outside} of {pairs} pairs outside 3 sigma (> 1 %)"
-        ));
-    }
+    // Every rule of the verdict, the 1 % of pairs outside 3 sigma
+    // included (realistic cars too: phi_x and l_bg_x / l_mg_x are no longer
+    // left out since the row-noise start of (L.10e) and the pitch input of
+    // (L.3b)).
+    let mut bad = v.bad.clone();
     for (r, on) in &all {
         if r.state.counters.lockouts > 0 {
             bad.push(format!(
@@ -104,13 +73,6 @@ fn real_sensors_each_alone_and_all_together() {
         }
         if on.vibration && r.zupts == 0 {
             bad.push(format!("seed {}: no ZUPT with the engine idling", r.seed));
-        }
-        if r.car == Car::Realistic && (r.err[PHI_X] / r.sigma[PHI_X]).abs() > 10.0 {
-            bad.push(format!(
-                "seed {}: KNOWN GAP got worse: phi_x at {:+.1} sigma (guard 10)",
-                r.seed,
-                r.err[PHI_X] / r.sigma[PHI_X]
-            ));
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));

@@ -1,6 +1,6 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier]`.
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift]`.
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -24,6 +24,12 @@ fn main() {
         "paper" => LdvFilterConfig::paper(),
         _ => LdvFilterConfig::default(),
     };
+    let mut base = base;
+    if get("spec", "default") == "nodrift" {
+        nav_core::spec::SensorSpec::no_drift()
+            .apply(&mut base)
+            .expect("valid data sheet");
+    }
     let jobs: Vec<(u64, Car)> = (0..n_real)
         .map(|i| (first + i, Car::Realistic))
         .chain((0..n_ideal).map(|i| (first + 500 + i, Car::Ideal)))

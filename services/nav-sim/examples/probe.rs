@@ -20,6 +20,8 @@ fn main() {
                 d.pitch_centre_below_m = 0.0
             }
             "noroad" => d.road = Default::default(),
+            "noroadroll" => d.road.roll_rms_rad = 0.0,
+            "noroadpitch" => d.road.pitch_rms_rad = 0.0,
             "nocamber" => d.road.camber_rms_rad = 0.0,
             "noheave" => d.road.heave_rms_mps = 0.0,
             "nolat" => d.road.lateral_rms_mps = 0.0,
@@ -61,13 +63,15 @@ fn main() {
         drives::straight_drive(900.0, 600.0, 30.0)
     } else if what.contains("paperdrive") {
         drives::paper_drive(30.0)
+    } else if what.contains("tier") {
+        drives::town_drive(seed, 300.0, 900.0, roll)
     } else {
         drives::town_drive(seed, 900.0, 1500.0, roll)
     };
     let rec = simulate(&prof, &cfg);
     let mut ins = nav_core::InsConfig::new(rec.config.start);
-    ins.static_s = 900.0;
-    ins.coarse_s = 60.0;
+    ins.static_s = if what.contains("tier") { 300.0 } else { 900.0 };
+    ins.coarse_s = nav_core::settings::coarse_s_for(ins.static_s);
     let mut nav = nav_core::navigator::Navigator::new(nav_core::navigator::NavigatorConfig {
         ins,
         ldv: {
@@ -77,6 +81,11 @@ fn main() {
                 } else {
                     LdvFilterConfig::default()
                 });
+            if what.contains("nodrift") {
+                nav_core::spec::SensorSpec::no_drift()
+                    .apply(&mut c)
+                    .unwrap();
+            }
             if what.contains("nozupt") {
                 c.min_speed_mps = 0.0;
             }
