@@ -110,7 +110,11 @@ fn whole_pipeline_on_a_short_drive() {
         );
         assert!(e.abs() < 3.0, "parameter {i} off by {e:.2} sigma");
     }
-    assert!(cal.sigma[4] < 3e-3, "l_bg_y sigma {}", cal.sigma[4]);
+    // Converged on three minutes of driving: l_bg_y's sigma under 4 mm
+    // (3.3 mm measured; under 3 mm before the NHC rows' prior correlation
+    // factor of (L.10e), which keeps them conservative until this car's
+    // residuals are measured).
+    assert!(cal.sigma[4] < 4e-3, "l_bg_y sigma {}", cal.sigma[4]);
     let saved = nav_io::store::load(&d.calibration).expect("fusiond saved its calibration");
     assert!(saved.generation >= 1 && saved.updates >= cal.updates);
 
