@@ -59,6 +59,7 @@ pub mod navigator_types;
 pub mod preset;
 pub mod propagate;
 pub mod rotation;
+mod row_blocks;
 pub mod row_noise;
 pub mod settings;
 pub mod small_rotation;

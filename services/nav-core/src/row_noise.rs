@@ -6,7 +6,10 @@
 //! their white variance (L.10a) and their integrated correlation from batch
 //! means over blocks (L.10b); the row noise is the white variance times that
 //! factor (L.10c), so the information per second is what the data carry.
-//! Pure, fixed-size, no allocation.
+//! The batch means themselves are `row_blocks.rs`. Pure, fixed-size, no
+//! allocation.
+
+use crate::row_blocks::Blocks;
 
 /// A row's mean normalised residual, or its measured noise power over the
 /// variance the filter gives it, above this says the car violates the
@@ -75,103 +78,6 @@ pub struct RowNoiseReport {
     pub mean_nis_row: [f64; 3],
     /// Short blocks measured so far.
     pub blocks: u64,
-}
-
-/// Batch means over blocks of one length, eq. (L.10b).
-#[derive(Debug, Clone, Copy)]
-struct Blocks {
-    len_s: f64,
-    window_s: f64,
-    /// EWMA over blocks of `n (mean r)^2 - mean hph` per row.
-    mean_sq: [f64; 3],
-    /// EWMA over blocks of the white part `mean r^2 - mean hph`.
-    white: [f64; 3],
-    acc_r: [f64; 3],
-    acc_r2: [f64; 3],
-    acc_h: [f64; 3],
-    acc_n: u32,
-    acc_t0: f64,
-    /// Blocks closed (full enough).
-    blocks: u64,
-    /// Blocks that entered each row's averages, the prior's included (L.10e).
-    used: [u64; 3],
-}
-
-impl Blocks {
-    /// Blocks of `len_s` averaged over `window_s`, starting from the prior
-    /// (L.10e): white variance `floor`, correlation factor `factor`, worth
-    /// `prior_blocks` blocks.
-    fn new(
-        len_s: f64,
-        window_s: f64,
-        floor: &[f64; 3],
-        factor: &[f64; 3],
-        prior_blocks: u32,
-    ) -> Self {
-        Self {
-            len_s,
-            window_s,
-            mean_sq: std::array::from_fn(|i| factor[i] * floor[i]),
-            white: *floor,
-            acc_r: [0.0; 3],
-            acc_r2: [0.0; 3],
-            acc_h: [0.0; 3],
-            acc_n: 0,
-            acc_t0: f64::NAN,
-            blocks: 0,
-            used: [u64::from(prior_blocks); 3],
-        }
-    }
-
-    fn push(&mut self, t_s: f64, gap: bool, r: &[f64; 3], hph: &[f64; 3], floor: &[f64; 3]) {
-        // A NaN start (no block yet) also opens a block.
-        let inside = (t_s - self.acc_t0) < self.len_s;
-        if gap || !inside {
-            self.close(floor);
-            self.acc_t0 = t_s;
-        }
-        for i in 0..3 {
-            self.acc_r[i] += r[i];
-            self.acc_r2[i] += r[i] * r[i];
-            self.acc_h[i] += hph[i];
-        }
-        self.acc_n += 1;
-    }
-
-    /// A block ends: its batch mean feeds (L.10b). Blocks with fewer than
-    /// half the samples of a full one at 100 Hz (cut by a gap) are dropped;
-    /// so is, per row, a block whose state part `n h` exceeds both the row's
-    /// configured variance `floor` and the noise part measured so far
-    /// (L.10e).
-    #[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
-    fn close(&mut self, floor: &[f64; 3]) {
-        let n = f64::from(self.acc_n);
-        if n >= 0.5 * self.len_s * 100.0 {
-            let b = 1.0 / (self.window_s / self.len_s).max(1.0);
-            for i in 0..3 {
-                let m = self.acc_r[i] / n;
-                let h = self.acc_h[i] / n;
-                if n * h > floor[i].max(self.mean_sq[i]) {
-                    continue;
-                }
-                // The state part is the same in every sample of a block (its
-                // error is constant there): n m^2 holds n h of it.
-                let ms = (n * m * m - n * h).max(0.0);
-                let white = (self.acc_r2[i] / n - h).max(0.0);
-                self.used[i] += 1;
-                // A running mean (with the prior's weight) until the window
-                // is full, then the moving one (L.10e).
-                let w = (1.0 / self.used[i] as f64).max(b);
-                self.mean_sq[i] += w * (ms - self.mean_sq[i]);
-                self.white[i] += w * (white - self.white[i]);
-            }
-            self.blocks += 1;
-        }
-        self.acc_r = [0.0; 3];
-        self.acc_r2 = [0.0; 3];
-        self.acc_h = [0.0; 3];
-        self.acc_n = 0;
-    }
 }
 
 impl RowNoiseReport {
@@ -255,9 +161,8 @@ impl RowNoise {
     pub fn measured_factor(&self, i: usize) -> f64 {
         let mut f: f64 = 1.0;
         for b in &self.scales {
-            if b.used[i] >= u64::from(self.cfg.min_blocks) {
-                let den = b.white[i].max(1e-3 * self.floor[i]).max(1e-12);
-                f = f.max(b.mean_sq[i] / den);
+            if let Some(r) = b.ratio(i, self.floor[i], self.cfg.min_blocks) {
+                f = f.max(r);
             }
         }
         f.min(self.cfg.max_factor)
@@ -312,7 +217,7 @@ impl RowNoise {
                 self.white[i].max(0.0) * self.measured_factor(i) / self.r_used[i].max(1e-12)
             }),
             mean_nis_row: self.nis,
-            blocks: self.scales[0].blocks,
+            blocks: self.scales[0].closed(),
         }
     }
 }
