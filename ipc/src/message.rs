@@ -13,6 +13,9 @@ use ldvnav_types::{
 pub trait Sequenced {
     /// The sequence number.
     fn seq(&self) -> u64;
+    /// Put the publisher's sequence number in (a shell that publishes what
+    /// a codec built).
+    fn set_seq(&mut self, seq: u64);
 }
 
 /// A message type with its services (docs/messages.md).
@@ -28,6 +31,9 @@ macro_rules! message {
         impl Sequenced for $t {
             fn seq(&self) -> u64 {
                 self.seq
+            }
+            fn set_seq(&mut self, seq: u64) {
+                self.seq = seq;
             }
         }
         impl Message for $t {

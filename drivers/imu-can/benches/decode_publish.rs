@@ -1,27 +1,35 @@
 //! Cost per IMU sample on the driver's hot path: reassembly + decode of five
-//! classic frames; and that plus the zero-copy iceoryx2 publish with event
-//! notification to one connected subscriber that receives it.
+//! classic frames; and the real shell's loop body around it (one step per
+//! frame through the IMU codec, zero-copy iceoryx2 publish with event
+//! notification to one connected subscriber that receives it, the throttled
+//! status check).
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use driver_common::{Scripted, Shell, Step};
+use imu_can::candump::RxFrame;
 use imu_can::proto::ImuRecord;
-use imu_can::{CanIds, Reassembler};
-use ldvnav_ipc::{node, subscriber, EventPublisher, IpcSettings};
-use ldvnav_types::{ImuSample, SCHEMA_VERSION};
+use imu_can::{CanIds, ImuCodec, Reassembler};
+use ldvnav_ipc::{node, subscriber, IpcSettings};
+use ldvnav_types::ImuSample;
 
 fn bench(c: &mut Criterion) {
     let ids = CanIds::default();
     let n = 10_000usize;
-    let frames: Vec<[[u8; 8]; 5]> = (0..n as u16)
-        .map(|k| ImuRecord::from_si(k, u32::from(k) * 5000, 0, [1e-5; 3], [1e-3; 3]).to_classic())
+    let frames: Vec<(RxFrame, Option<u64>)> = (0..n as u16)
+        .flat_map(|k| {
+            let rec = ImuRecord::from_si(k, u32::from(k) * 5000, 0, [1e-5; 3], [1e-3; 3]);
+            rec.to_classic()
+                .into_iter()
+                .enumerate()
+                .map(move |(i, f)| (RxFrame::data(0, ids.classic_base + i as u32, &f), None))
+        })
         .collect();
     let mut g = c.benchmark_group("imu_sample");
     g.throughput(Throughput::Elements(n as u64));
     g.bench_function("decode", |b| {
         b.iter(|| {
             let mut r = Reassembler::new(ids);
-            for f in &frames {
-                for (i, x) in f.iter().enumerate() {
-                    black_box(r.push(ids.classic_base + i as u32, x));
-                }
+            for (f, _) in &frames {
+                black_box(r.push(f.id, f.bytes()));
             }
             r.stats.decoded
         })
@@ -35,30 +43,19 @@ fn bench(c: &mut Criterion) {
     };
     let nd = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&nd, ldvnav_types::service::IMU).unwrap();
-    let mut publ = EventPublisher::<ImuSample>::open(&nd).unwrap();
-    g.bench_function("decode+publish+receive", |b| {
+    let mut shell = Shell::open(&nd, ImuCodec::new(ids, 0.005)).unwrap();
+    let mut src = Scripted::<RxFrame>::new(frames);
+    g.bench_function("shell step (decode+publish)+receive", |b| {
         b.iter(|| {
-            let mut r = Reassembler::new(ids);
-            for f in &frames {
-                for (i, x) in f.iter().enumerate() {
-                    if let Some(d) = r.push(ids.classic_base + i as u32, x) {
-                        publ.publish(|seq| ImuSample {
-                            schema: SCHEMA_VERSION,
-                            flags: 1,
-                            seq,
-                            t_ns: 0,
-                            device_t_us: u64::from(d.rec.device_t_us),
-                            device_counter: u32::from(d.rec.counter),
-                            reserved: 0,
-                            dt_s: 0.005,
-                            d_theta_rad: d.rec.d_theta_rad(),
-                            d_v_mps: d.rec.d_v_mps(),
-                        })
-                        .unwrap();
-                    }
-                }
+            src.rewind();
+            loop {
+                let step = shell.step(&mut src).unwrap();
+                shell.report(true, 0, false).unwrap();
                 while let Some(x) = sub.receive().unwrap() {
                     black_box(x.seq);
+                }
+                if step == Step::End {
+                    break;
                 }
             }
         })

@@ -35,6 +35,24 @@ pub enum FrameKind {
 }
 
 impl RxFrame {
+    /// A data frame of `bytes` (at most 64) on `id` at `t_us`.
+    pub fn data(t_us: u64, id: u32, bytes: &[u8]) -> Self {
+        let mut data = [0u8; 64];
+        let n = bytes.len().min(64);
+        data[..n].copy_from_slice(&bytes[..n]);
+        Self {
+            t_us,
+            id,
+            kind: if n > 8 {
+                FrameKind::Fd
+            } else {
+                FrameKind::Data
+            },
+            len: n as u8,
+            data,
+        }
+    }
+
     /// From a socketcan frame.
     pub fn from_any(t_us: u64, f: &CanAnyFrame) -> Self {
         let (kind, d): (FrameKind, &[u8]) = match f {

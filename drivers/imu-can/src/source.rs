@@ -1,73 +1,80 @@
-//! The one source trait of the IMU driver, with its live (SocketCAN) and
-//! replay (candump log) implementations. The driver's single loop polls a
-//! source and sleeps, through the iceoryx2 node so that SIGTERM/SIGINT end
-//! it, for as long as the source says.
+//! The IMU driver's sources for the shell (`driver_common::Source`): the
+//! live SocketCAN interface and the replay of a candump log.
 use crate::candump::{LogReader, RxFrame};
 use crate::live::LiveCan;
-use driver_common::{Due, ReplayPace};
+use driver_common::{Due, Event, ReplayPace, Source};
 use ldvnav_ipc::monotonic_ns;
 use std::time::Duration;
 
-/// What a poll yields.
-#[derive(Debug)]
-pub enum SourceEvent {
-    /// A frame.
-    Frame(RxFrame),
-    /// Nothing now; poll again after this long.
-    Idle(Duration),
-    /// The link failed (reported once; the source recovers by itself).
-    LinkError(String),
-    /// A recording ended.
-    End,
+/// How long a live read waits for a frame before the loop checks signals.
+pub const READ_TIMEOUT: Duration = Duration::from_millis(100);
+
+const NO_FRAME: RxFrame = RxFrame {
+    t_us: 0,
+    id: 0,
+    kind: crate::candump::FrameKind::Remote,
+    len: 0,
+    data: [0; 64],
+};
+
+/// The live interface: frames stamped with their kernel reception time on
+/// CLOCK_MONOTONIC.
+pub struct Live {
+    can: LiveCan,
+    frame: RxFrame,
 }
 
-/// A source of CAN frames.
-pub trait FrameSource {
-    /// Next event.
-    fn poll(&mut self) -> SourceEvent;
-    /// Whether the link is up.
-    fn is_up(&self) -> bool;
-    /// Link failures so far.
-    fn link_errors(&self) -> u64;
-    /// Whether frame times are reception times on CLOCK_MONOTONIC (live), not log times.
-    fn live_times(&self) -> bool;
-    /// Lines of a recording that could not be parsed.
-    fn parse_errors(&self) -> u64 {
-        0
-    }
-    /// Records of a recording skipped because a common replay origin had
-    /// already passed them when the driver started.
-    fn skipped(&self) -> u64 {
-        0
+impl Live {
+    /// Open `iface` (the error is the OS's).
+    pub fn open(iface: &str) -> std::io::Result<Self> {
+        Ok(Self {
+            can: LiveCan::open(iface, READ_TIMEOUT)?,
+            frame: NO_FRAME,
+        })
     }
 }
 
-impl FrameSource for LiveCan {
-    fn poll(&mut self) -> SourceEvent {
-        match self.next_frame(|| ldvnav_ipc::monotonic_ns() / 1000) {
-            Ok(Some(f)) => SourceEvent::Frame(f),
+impl Source for Live {
+    type Item = RxFrame;
+    fn poll(&mut self) -> Event {
+        match self.can.next_frame(|| monotonic_ns() / 1000) {
+            Ok(Some(f)) => {
+                self.frame = f;
+                Event::Ready {
+                    rx_ns: Some(f.t_us * 1000),
+                }
+            }
             // The read already waited up to its timeout.
-            Ok(None) => SourceEvent::Idle(Duration::ZERO),
-            Err(e) => SourceEvent::LinkError(e.to_string()),
+            Ok(None) => Event::Idle(Duration::ZERO),
+            // A failed reopen already waited its timeout.
+            Err(e) => Event::LinkError {
+                what: e.to_string(),
+                retry: Duration::ZERO,
+            },
         }
     }
+    fn current(&self) -> &RxFrame {
+        &self.frame
+    }
     fn is_up(&self) -> bool {
-        LiveCan::is_up(self)
+        self.can.is_up()
     }
     fn link_errors(&self) -> u64 {
-        self.link_errors
+        self.can.link_errors
     }
-    fn live_times(&self) -> bool {
-        true
+    fn summary(&self) -> String {
+        format!("{} reopenings", self.can.reopens)
     }
 }
 
 /// Replay of a candump log at `speed` times the recorded pace (0 = as fast
-/// as possible), optionally on a common origin (driver_common::ReplayPace).
+/// as possible), optionally on a common origin (driver_common::ReplayPace);
+/// frames are stamped by the shell when handed out.
 pub struct Replay {
     rd: LogReader,
     pace: ReplayPace,
     pending: Option<RxFrame>,
+    frame: RxFrame,
     parse_errors: u64,
     /// Last parse error, for the log.
     pub last_error: Option<String>,
@@ -84,20 +91,27 @@ impl Replay {
             rd: LogReader::open(path)?,
             pace: ReplayPace::new(speed, origin_ns),
             pending: None,
+            frame: NO_FRAME,
             parse_errors: 0,
             last_error: None,
         })
     }
+
+    /// Lines that could not be parsed.
+    pub fn parse_errors(&self) -> u64 {
+        self.parse_errors
+    }
 }
 
-impl FrameSource for Replay {
-    fn poll(&mut self) -> SourceEvent {
+impl Source for Replay {
+    type Item = RxFrame;
+    fn poll(&mut self) -> Event {
         loop {
             let f = match self.pending.take() {
                 Some(f) => f,
                 None => loop {
                     match self.rd.next() {
-                        None => return SourceEvent::End,
+                        None => return Event::End,
                         Some(Ok(f)) => break f,
                         Some(Err((line, e))) => {
                             self.parse_errors += 1;
@@ -107,14 +121,20 @@ impl FrameSource for Replay {
                 },
             };
             match self.pace.due(f.t_us.saturating_mul(1000), monotonic_ns()) {
-                Due::Now => return SourceEvent::Frame(f),
+                Due::Now => {
+                    self.frame = f;
+                    return Event::Ready { rx_ns: None };
+                }
                 Due::Skip => continue,
                 Due::In(wait) => {
                     self.pending = Some(f);
-                    return SourceEvent::Idle(wait);
+                    return Event::Idle(wait);
                 }
             }
         }
+    }
+    fn current(&self) -> &RxFrame {
+        &self.frame
     }
     fn is_up(&self) -> bool {
         true
@@ -122,13 +142,15 @@ impl FrameSource for Replay {
     fn link_errors(&self) -> u64 {
         0
     }
-    fn live_times(&self) -> bool {
-        false
-    }
-    fn parse_errors(&self) -> u64 {
-        self.parse_errors
-    }
-    fn skipped(&self) -> u64 {
-        self.pace.skipped()
+    fn summary(&self) -> String {
+        let mut s = format!(
+            "{} unparsable log lines, {} log frames before the replay origin skipped",
+            self.parse_errors,
+            self.pace.skipped()
+        );
+        if let Some(e) = &self.last_error {
+            s += &format!(" (last unparsable: {e})");
+        }
+        s
     }
 }

@@ -1,17 +1,39 @@
-//! Zero allocations per sample after start-up on the driver's hot path:
-//! CAN reassembly + decode + zero-copy publish (with event notification) to a
-//! connected subscriber, and the subscriber's receive. A counting global
+//! Zero allocations per sample after start-up on the driver's hot path: the
+//! body of the real shell's loop (`driver_common::Shell` around the IMU
+//! codec: one step of CAN reassembly, decode and zero-copy publish with event
+//! notification, then the throttled status check) to a connected subscriber,
+//! and the subscriber's receive. A counting global
 //! allocator (per thread) sees every allocation.
+use driver_common::{Scripted, Shell, Step};
+use imu_can::candump::RxFrame;
 use imu_can::proto::ImuRecord;
-use imu_can::{CanIds, Reassembler};
-use ldvnav_ipc::{node, subscriber, EventPublisher, IpcSettings};
-use ldvnav_types::{ImuSample, SCHEMA_VERSION};
+use imu_can::{CanIds, ImuCodec, Reassembler};
+use ldvnav_ipc::{node, subscriber, IpcSettings};
+use ldvnav_types::ImuSample;
 
 #[global_allocator]
 static GLOBAL: count_alloc::Counting = count_alloc::Counting;
 
 fn allocs() -> u64 {
     count_alloc::allocations()
+}
+
+/// A clock that stands still: the status went out once in the warm-up and
+/// stays throttled, so the count is the samples' alone.
+fn frozen() -> u64 {
+    5_000_000_000
+}
+
+fn script(ids: CanIds, n: u16) -> Vec<(RxFrame, Option<u64>)> {
+    (0..n)
+        .flat_map(|k| {
+            let rec = ImuRecord::from_si(k, u32::from(k) * 5000, 0, [1e-5; 3], [1e-3; 3]);
+            rec.to_classic()
+                .into_iter()
+                .enumerate()
+                .map(move |(i, f)| (RxFrame::data(0, ids.classic_base + i as u32, &f), None))
+        })
+        .collect()
 }
 
 #[test]
@@ -25,60 +47,44 @@ fn decode_publish_receive_allocate_nothing_per_sample() {
     };
     let n = node(&s).unwrap();
     let sub = subscriber::<ImuSample>(&n, ldvnav_types::service::IMU).unwrap();
-    let mut publ = EventPublisher::<ImuSample>::open(&n).unwrap();
     let ids = CanIds::default();
-    let mut r = Reassembler::new(ids);
-    let frames: Vec<[[u8; 8]; 5]> = (0..5000u16)
-        .map(|k| ImuRecord::from_si(k, u32::from(k) * 5000, 0, [1e-5; 3], [1e-3; 3]).to_classic())
-        .collect();
+    let mut shell = Shell::open(&n, ImuCodec::new(ids, 0.005))
+        .unwrap()
+        .with_clock(frozen);
+    let mut warm = Scripted::<RxFrame>::new(script(ids, 100));
+    let mut src = Scripted::<RxFrame>::new(script(ids, 4900));
     let mut received = 0u64;
-    let mut step = |k: usize, r: &mut Reassembler, publ: &mut EventPublisher<ImuSample>| {
-        for (i, f) in frames[k].iter().enumerate() {
-            if let Some(d) = r.push(ids.classic_base + i as u32, f) {
-                publ.publish(|seq| ImuSample {
-                    schema: SCHEMA_VERSION,
-                    flags: 1,
-                    seq,
-                    t_ns: ldvnav_ipc::monotonic_ns(),
-                    device_t_us: u64::from(d.rec.device_t_us),
-                    device_counter: u32::from(d.rec.counter),
-                    reserved: 0,
-                    dt_s: 0.005,
-                    d_theta_rad: d.rec.d_theta_rad(),
-                    d_v_mps: d.rec.d_v_mps(),
-                })
-                .unwrap();
-            }
-        }
+    let mut run = |src: &mut Scripted<RxFrame>, shell: &mut Shell<ImuCodec>| loop {
+        let step = shell.step(src).unwrap();
+        shell.report(true, 0, false).unwrap();
         while let Some(x) = sub.receive().unwrap() {
             std::hint::black_box(x.seq);
             received += 1;
         }
+        if step == Step::End {
+            break;
+        }
     };
     // Warm-up (first loans map the data segment).
-    for k in 0..100 {
-        step(k, &mut r, &mut publ);
-    }
+    run(&mut warm, &mut shell);
     let a0 = allocs();
     drop(std::hint::black_box(vec![0u8; 8]));
     assert_eq!(allocs(), a0 + 1, "the counting allocator is not counting");
     let before = allocs();
-    for k in 100..5000 {
-        step(k, &mut r, &mut publ);
-    }
+    run(&mut src, &mut shell);
     let per = allocs() - before;
     assert_eq!(received, 5000);
+    assert_eq!(shell.published(), 5000);
     // Our part of the path: reassembly + decode alone.
     let mut r2 = Reassembler::new(ids);
+    let frames = script(ids, 4900);
     let a = allocs();
-    for f in &frames {
-        for (i, x) in f.iter().enumerate() {
-            std::hint::black_box(r2.push(ids.classic_base + i as u32, x));
-        }
+    for (f, _) in &frames {
+        std::hint::black_box(r2.push(f.id, f.bytes()));
     }
     let decode = allocs() - a;
     println!(
-        "allocations over 4900 samples: decode+publish+receive {per}; 5000 decodes alone {decode}"
+        "allocations over 4900 samples: shell step (decode+publish)+receive {per}; 4900 decodes alone {decode}"
     );
     assert_eq!(decode, 0, "the decoder must not allocate");
     // iceoryx2 0.10 allocates one Arc per loan (ChunkMutSharedState::new in

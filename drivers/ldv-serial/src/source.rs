@@ -1,51 +1,28 @@
-//! The one source trait of the LDV driver, with its live (serial port) and
-//! replay (capture file) implementations; the driver's single loop polls it.
-use crate::capture::CaptureReader;
-use driver_common::{Due, ReplayPace};
+//! The LDV driver's sources for the shell (`driver_common::Source`): the
+//! live serial port, the replay of a capture file, and a live source that
+//! also records what it reads into a capture ([`Recording`]).
+use crate::capture::{CaptureReader, CaptureWriter};
+use driver_common::{Due, Event, ReplayPace, Source};
 use ldvnav_ipc::monotonic_ns;
-use std::io::Read;
+use std::io::{Read, Write};
 use std::time::Duration;
 
-/// What a poll yields.
-#[derive(Debug)]
-pub enum ByteEvent {
-    /// `n` bytes were written to the caller's buffer, received at `t_ns` (source clock).
-    Bytes {
-        /// Count.
-        n: usize,
-        /// Reception time of the chunk (capture time for a replay), ns.
-        t_ns: u64,
-    },
-    /// Nothing now; poll again after this long.
-    Idle(Duration),
-    /// The link failed (reported once; the source recovers by itself).
-    LinkError(String),
-    /// A recording ended.
-    End,
-}
+/// Bytes read from the port at most per poll.
+pub const READ_CHUNK: usize = 4096;
+/// Wait after a failed read or reopen before the next attempt.
+pub const LINK_RETRY: Duration = Duration::from_millis(200);
 
-/// A source of serial bytes.
-pub trait ByteSource {
-    /// Next event; bytes go into `buf`.
-    fn poll(&mut self, buf: &mut [u8]) -> ByteEvent;
-    /// Whether the link is up.
-    fn is_up(&self) -> bool;
-    /// Link failures so far.
-    fn link_errors(&self) -> u64;
-    /// Records of a recording skipped because a common replay origin had
-    /// already passed them when the driver started.
-    fn skipped(&self) -> u64 {
-        0
-    }
-}
-
-/// A serial port, 8N1, no flow control, 100 ms read timeout; reopened after a failure.
+/// A serial port, 8N1, no flow control, 100 ms read timeout; reopened after a
+/// failure. Chunks are stamped with `clock` (CLOCK_MONOTONIC in the driver)
+/// when the read returns.
 pub struct SerialLive {
     path: String,
     baud: u32,
     port: Option<serialport::TTYPort>,
     errors: u64,
     clock: fn() -> u64,
+    buf: Box<[u8; READ_CHUNK]>,
+    n: usize,
 }
 
 impl SerialLive {
@@ -58,6 +35,8 @@ impl SerialLive {
             port: Some(port),
             errors: 0,
             clock,
+            buf: Box::new([0; READ_CHUNK]),
+            n: 0,
         })
     }
 
@@ -72,24 +51,30 @@ impl SerialLive {
     }
 }
 
-impl ByteSource for SerialLive {
-    fn poll(&mut self, buf: &mut [u8]) -> ByteEvent {
+impl Source for SerialLive {
+    type Item = [u8];
+    fn poll(&mut self) -> Event {
         let port = match &mut self.port {
             Some(p) => p,
             None => match Self::port(&self.path, self.baud) {
                 Ok(p) => self.port.insert(p),
                 Err(e) => {
                     self.errors += 1;
-                    return ByteEvent::LinkError(format!("{}: {e}", self.path));
+                    return Event::LinkError {
+                        what: format!("{}: {e}", self.path),
+                        retry: LINK_RETRY,
+                    };
                 }
             },
         };
-        match port.read(buf) {
-            Ok(0) => ByteEvent::Idle(Duration::ZERO),
-            Ok(n) => ByteEvent::Bytes {
-                n,
-                t_ns: (self.clock)(),
-            },
+        match port.read(&mut self.buf[..]) {
+            Ok(0) => Event::Idle(Duration::ZERO),
+            Ok(n) => {
+                self.n = n;
+                Event::Ready {
+                    rx_ns: Some((self.clock)()),
+                }
+            }
             // A signal interrupts the read; the timeout already waited.
             Err(e)
                 if matches!(
@@ -99,14 +84,20 @@ impl ByteSource for SerialLive {
                         | std::io::ErrorKind::Interrupted
                 ) =>
             {
-                ByteEvent::Idle(Duration::ZERO)
+                Event::Idle(Duration::ZERO)
             }
             Err(e) => {
                 self.errors += 1;
                 self.port = None;
-                ByteEvent::LinkError(format!("{}: {e}", self.path))
+                Event::LinkError {
+                    what: format!("{}: {e}", self.path),
+                    retry: LINK_RETRY,
+                }
             }
         }
+    }
+    fn current(&self) -> &[u8] {
+        &self.buf[..self.n]
     }
     fn is_up(&self) -> bool {
         self.port.is_some()
@@ -117,14 +108,14 @@ impl ByteSource for SerialLive {
 }
 
 /// Replay of a capture at `speed` times the recorded pace (0 = as fast as
-/// possible), optionally on a common origin (driver_common::ReplayPace).
+/// possible), optionally on a common origin (driver_common::ReplayPace); one
+/// recorded chunk per input, stamped by the shell when handed out.
 pub struct CaptureReplay<R: Read> {
     rd: CaptureReader<R>,
     pace: ReplayPace,
-    pending: Option<(u64, usize)>,
-    pending_buf: Vec<u8>,
-    /// Bytes of `pending_buf` already handed out.
-    off: usize,
+    /// A chunk read but not yet due.
+    pending: Option<u64>,
+    chunk: Vec<u8>,
 }
 
 impl<R: Read> CaptureReplay<R> {
@@ -134,8 +125,8 @@ impl<R: Read> CaptureReplay<R> {
             rd,
             pace: ReplayPace::new(speed, origin_ns),
             pending: None,
-            pending_buf: Vec::with_capacity(1 << 16),
-            off: 0,
+            // A record's length is a u16: no chunk outgrows this.
+            chunk: Vec::with_capacity(1 << 16),
         }
     }
 
@@ -145,43 +136,34 @@ impl<R: Read> CaptureReplay<R> {
     }
 }
 
-impl<R: Read> ByteSource for CaptureReplay<R> {
-    fn poll(&mut self, buf: &mut [u8]) -> ByteEvent {
-        let (t, n) = loop {
-            let (t, n) = match self.pending.take() {
-                Some(p) => p,
+impl<R: Read> Source for CaptureReplay<R> {
+    type Item = [u8];
+    fn poll(&mut self) -> Event {
+        loop {
+            let t = match self.pending.take() {
+                Some(t) => t,
                 None => match self.rd.next_chunk() {
                     Ok(Some((t, bytes))) => {
-                        self.pending_buf.clear();
-                        self.pending_buf.extend_from_slice(bytes);
-                        self.off = 0;
-                        (t, bytes.len())
+                        self.chunk.clear();
+                        self.chunk.extend_from_slice(bytes);
+                        t
                     }
-                    Ok(None) => return ByteEvent::End,
-                    Err(e) => return ByteEvent::LinkError(e.to_string()),
+                    Ok(None) => return Event::End,
+                    Err(e) => return Event::Failed(format!("reading the capture: {e}")),
                 },
             };
-            // A chunk already partly handed out is finished without asking again.
-            if self.off > 0 {
-                break (t, n);
-            }
             match self.pace.due(t, monotonic_ns()) {
-                Due::Now => break (t, n),
+                Due::Now => return Event::Ready { rx_ns: None },
                 Due::Skip => continue,
                 Due::In(wait) => {
-                    self.pending = Some((t, n));
-                    return ByteEvent::Idle(wait);
+                    self.pending = Some(t);
+                    return Event::Idle(wait);
                 }
             }
-        };
-        // Hand out what fits; the rest of the chunk comes with the next poll.
-        let k = (n - self.off).min(buf.len());
-        buf[..k].copy_from_slice(&self.pending_buf[self.off..self.off + k]);
-        self.off += k;
-        if self.off < n {
-            self.pending = Some((t, n));
         }
-        ByteEvent::Bytes { n: k, t_ns: t }
+    }
+    fn current(&self) -> &[u8] {
+        &self.chunk
     }
     fn is_up(&self) -> bool {
         true
@@ -189,7 +171,61 @@ impl<R: Read> ByteSource for CaptureReplay<R> {
     fn link_errors(&self) -> u64 {
         0
     }
-    fn skipped(&self) -> u64 {
-        self.pace.skipped()
+    fn summary(&self) -> String {
+        format!(
+            "{} capture records before the replay origin skipped{}",
+            self.pace.skipped(),
+            if self.truncated() {
+                ", the capture ends inside a record"
+            } else {
+                ""
+            }
+        )
+    }
+}
+
+/// A live source whose every chunk is also written to a capture (with its
+/// reception time), so the drive can be replayed byte for byte.
+pub struct Recording<S, W: Write> {
+    live: S,
+    w: CaptureWriter<W>,
+}
+
+impl<S: Source<Item = [u8]>, W: Write> Recording<S, W> {
+    /// Record what `live` reads into `w`.
+    pub fn new(live: S, w: CaptureWriter<W>) -> Self {
+        Self { live, w }
+    }
+
+    /// Close the capture.
+    pub fn finish(self) -> std::io::Result<W> {
+        self.w.finish()
+    }
+}
+
+impl<S: Source<Item = [u8]>, W: Write> Source for Recording<S, W> {
+    type Item = [u8];
+    fn poll(&mut self) -> Event {
+        let e = self.live.poll();
+        if let Event::Ready { rx_ns } = e {
+            let t_ns = rx_ns.unwrap_or_else(monotonic_ns);
+            if let Err(err) = self.w.chunk(t_ns, self.live.current()) {
+                return Event::Failed(format!("writing the capture: {err}"));
+            }
+            return Event::Ready { rx_ns: Some(t_ns) };
+        }
+        e
+    }
+    fn current(&self) -> &[u8] {
+        self.live.current()
+    }
+    fn is_up(&self) -> bool {
+        self.live.is_up()
+    }
+    fn link_errors(&self) -> u64 {
+        self.live.link_errors()
+    }
+    fn summary(&self) -> String {
+        self.live.summary()
     }
 }
