@@ -20,6 +20,7 @@ pub const BINARIES: [&str; 5] = [
     "deadreckond",
     "loggerd",
 ];
+/// The package of each of [`BINARIES`].
 const PACKAGES: [&str; 5] = ["imu-can", "ldv-serial", "fusiond", "deadreckond", "loggerd"];
 
 /// Where the binaries are.
@@ -41,7 +42,18 @@ impl Bins {
             .collect();
         let found = |d: &Path| BINARIES.iter().all(|b| d.join(b).is_file());
         if let Some(d) = dirs.iter().find(|d| found(d)) {
-            return Ok(Self { dir: d.clone() });
+            let stale = stale_binaries(d);
+            if stale.is_empty() {
+                return Ok(Self { dir: d.clone() });
+            }
+            // A test run of one package builds its libraries, not the other
+            // packages' binaries: a process built before a change would run
+            // the old code beside the new library (an in-process replay then
+            // "differs" from the live system for no reason of its own).
+            eprintln!(
+                "{} older than their libraries: rebuilding",
+                stale.join(", ")
+            );
         }
         // target/<profile>/ldvnav or target/<profile>/deps/test-binary.
         let profile_dir = dirs
@@ -58,10 +70,10 @@ impl Bins {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         eprintln!("building the system's processes ({profile} profile) ...");
         let mut cmd = Command::new(&cargo);
-        cmd.args(["build", "--profile", &profile, "--bins"]);
-        for p in PACKAGES {
-            cmd.args(["-p", p]);
-        }
+        // The whole workspace's binaries, as scripts/demo.sh builds them: a
+        // package selection would resolve other features and build most
+        // crates a second time.
+        cmd.args(["build", "--profile", &profile, "--workspace", "--bins"]);
         if let Some(target) = profile_dir.parent() {
             cmd.arg("--target-dir").arg(target);
         }
@@ -79,6 +91,33 @@ impl Bins {
     pub fn path(&self, name: &str) -> PathBuf {
         self.dir.join(name)
     }
+}
+
+/// The binaries in `dir` older than the newest build of their package's
+/// library (`deps/lib<package>-*.rlib`): built before the library changed.
+fn stale_binaries(dir: &Path) -> Vec<&'static str> {
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let libs: Vec<(String, std::time::SystemTime)> = std::fs::read_dir(dir.join("deps"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let lib = name.strip_prefix("lib")?.strip_suffix(".rlib")?;
+            let (pkg, _hash) = lib.rsplit_once('-')?;
+            Some((pkg.to_string(), modified(&e.path())?))
+        })
+        .collect();
+    BINARIES
+        .iter()
+        .zip(PACKAGES)
+        .filter(|(bin, pkg)| {
+            let pkg = pkg.replace('-', "_");
+            let newest_lib = libs.iter().filter(|(p, _)| *p == pkg).map(|x| x.1).max();
+            matches!((newest_lib, modified(&dir.join(bin))), (Some(l), Some(b)) if l > b)
+        })
+        .map(|(bin, _)| *bin)
+        .collect()
 }
 
 struct Proc {
