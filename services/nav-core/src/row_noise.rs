@@ -55,7 +55,7 @@ impl Default for RowNoiseConfig {
             max_factor: 1000.0,
             min_blocks: 10,
             prior_factor_nhc: 10.0,
-            prior_blocks: 3,
+            prior_blocks: 9,
         }
     }
 }
