@@ -17,10 +17,7 @@ fn bench(c: &mut Criterion) {
     let frames: Vec<(RxFrame, Option<u64>)> = (0..n as u16)
         .flat_map(|k| {
             let rec = ImuRecord::from_si(k, u32::from(k) * 5000, 0, [1e-5; 3], [1e-3; 3]);
-            rec.to_classic()
-                .into_iter()
-                .enumerate()
-                .map(move |(i, f)| (RxFrame::data(0, ids.classic_base + i as u32, &f), None))
+            RxFrame::classic(&rec, &ids, 0).map(|f| (f, None))
         })
         .collect();
     let mut g = c.benchmark_group("imu_sample");

@@ -53,6 +53,15 @@ impl RxFrame {
         }
     }
 
+    /// The five classic frames of one record, 20 µs apart from `t_us`, as a
+    /// bus would deliver them (tests and benches of the driver's shell).
+    pub fn classic(rec: &crate::ImuRecord, ids: &crate::CanIds, t_us: u64) -> [Self; 5] {
+        let fr = rec.to_classic();
+        std::array::from_fn(|i| {
+            Self::data(t_us + 20 * i as u64, ids.classic_base + i as u32, &fr[i])
+        })
+    }
+
     /// From a socketcan frame.
     pub fn from_any(t_us: u64, f: &CanAnyFrame) -> Self {
         let (kind, d): (FrameKind, &[u8]) = match f {

@@ -28,10 +28,7 @@ fn script(ids: CanIds, n: u16) -> Vec<(RxFrame, Option<u64>)> {
     (0..n)
         .flat_map(|k| {
             let rec = ImuRecord::from_si(k, u32::from(k) * 5000, 0, [1e-5; 3], [1e-3; 3]);
-            rec.to_classic()
-                .into_iter()
-                .enumerate()
-                .map(move |(i, f)| (RxFrame::data(0, ids.classic_base + i as u32, &f), None))
+            RxFrame::classic(&rec, &ids, 0).map(|f| (f, None))
         })
         .collect()
 }

@@ -18,11 +18,9 @@ fn now() -> u64 {
 }
 
 fn frames(rec: &ImuRecord, t_us: u64) -> Vec<(RxFrame, Option<u64>)> {
-    rec.to_classic()
-        .iter()
-        .enumerate()
-        .map(|(i, b)| (RxFrame::data(t_us, 0x100 + i as u32, b), None))
-        .collect()
+    RxFrame::classic(rec, &CanIds::default(), t_us)
+        .map(|f| (f, None))
+        .to_vec()
 }
 
 #[test]
