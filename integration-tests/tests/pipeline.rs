@@ -165,6 +165,7 @@ fn whole_pipeline_on_a_short_drive() {
         last_dr.distance_m
     );
     assert!(e_nav < 5.0 && e_dr < 0.01 * last_dr.distance_m + 1.0);
+    mcap_views_follow_the_drive(&log.records, &d, dir.path());
 
     // Record -> replay.
     let cfg =
@@ -195,6 +196,117 @@ fn whole_pipeline_on_a_short_drive() {
             );
         }
     }
+}
+
+/// The MCAP export's well-known channels (Foxglove's Map and 3D panels):
+/// fusiond's LocationFix are its aligned positions, 10 a second; the last
+/// FrameTransform is the last fix's ENU offset from the first, which follows
+/// the truth's, and its rotation is fusiond's attitude; deadreckond's fixes
+/// are there too.
+fn mcap_views_follow_the_drive(records: &[Record], d: &common::Drive, dir: &std::path::Path) {
+    use loggerd::foxglove::{DEFAULT_RATE_HZ, FRAME_TRANSFORM, LOCATION_FIX};
+    let first = std::fs::read_dir(&d.log_dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .min()
+        .unwrap();
+    let header = ldvnav_log::read_log(std::fs::File::open(first).unwrap())
+        .unwrap()
+        .header;
+    let path = dir.join("drive.mcap");
+    let n = loggerd::export::to_mcap(records, &header, &path, DEFAULT_RATE_HZ).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let (mut fixes, mut dr_fixes, mut poses) = (Vec::new(), 0, Vec::new());
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        let schema = msg
+            .channel
+            .schema
+            .as_ref()
+            .map(|s| s.name.clone())
+            .unwrap_or_default();
+        let v: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
+        match (msg.channel.topic.as_str(), schema.as_str()) {
+            ("/fusiond/location", LOCATION_FIX) => fixes.push(v),
+            ("/deadreckond/location", LOCATION_FIX) => dr_fixes += 1,
+            ("/tf", FRAME_TRANSFORM) => poses.push(v),
+            (t, _) => assert!(
+                t.starts_with("/ldvnav/"),
+                "unexpected channel {t} ({schema})"
+            ),
+        }
+    }
+    let nav: Vec<&NavStateMsg> = records
+        .iter()
+        .filter_map(|r| match r {
+            Record::Nav(m) if m.flags & nav_flags::ALIGNED != 0 && m.lat_rad.is_finite() => Some(m),
+            _ => None,
+        })
+        .collect();
+    let span_s = (nav.last().unwrap().t_nav_us - nav[0].t_nav_us) as f64 * 1e-6;
+    println!(
+        "MCAP views: {} LocationFix (fusiond) over {span_s:.0} s, {dr_fixes} (deadreckond), {} FrameTransform",
+        fixes.len(),
+        poses.len()
+    );
+    assert_eq!(
+        n.well_known,
+        [fixes.len() as u64, dr_fixes, poses.len() as u64]
+    );
+    assert!((fixes.len() as f64 - span_s * DEFAULT_RATE_HZ).abs() <= 2.0);
+    assert!(dr_fixes as f64 > 0.8 * span_s * DEFAULT_RATE_HZ);
+    // Every fix is one of fusiond's positions, in order, with its sigmas.
+    let mut it = nav.iter();
+    for f in &fixes {
+        let (lat, lon) = (
+            f["latitude"].as_f64().unwrap(),
+            f["longitude"].as_f64().unwrap(),
+        );
+        let m = it
+            .find(|m| m.lat_rad.to_degrees() == lat && m.lon_rad.to_degrees() == lon)
+            .expect("a LocationFix that is no nav message, or out of order");
+        assert_eq!(
+            f["position_covariance"][4].as_f64().unwrap(),
+            m.sigma_pos_m[1].powi(2)
+        );
+    }
+    let geo = |m: &NavStateMsg| nav_core::Geodetic {
+        lat_rad: m.lat_rad,
+        lon_rad: m.lon_rad,
+        h_m: m.h_m,
+    };
+    let last_pose = poses.last().unwrap();
+    let t = &last_pose["translation"];
+    let xyz = [
+        t["x"].as_f64().unwrap(),
+        t["y"].as_f64().unwrap(),
+        t["z"].as_f64().unwrap(),
+    ];
+    let last = nav.iter().rev().find(|m| {
+        let e = earth::enu_offset(&geo(nav[0]), &geo(m));
+        (0..3).all(|k| (e[k] - xyz[k]).abs() < 1e-9)
+    });
+    let last = last.expect("the last pose is a nav message's ENU offset from the first fix");
+    let t0 = d.rec.imu[0].t_s;
+    let truth = |m: &NavStateMsg| d.rec.truth_at(m.t_nav_us as f64 * 1e-6 + t0).pos_b;
+    let e_truth = earth::enu_offset(&truth(nav[0]), &truth(last));
+    let off = ((xyz[0] - e_truth[0]).powi(2) + (xyz[1] - e_truth[1]).powi(2)).sqrt();
+    let moved = (e_truth[0].powi(2) + e_truth[1].powi(2)).sqrt();
+    println!(
+        "last pose {:.1} m from the start, {off:.2} m from the truth's",
+        moved
+    );
+    assert!(moved > 100.0 && off < 5.0);
+    let q = &last_pose["rotation"];
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        q["w"].as_f64().unwrap(),
+        q["x"].as_f64().unwrap(),
+        q["y"].as_f64().unwrap(),
+        q["z"].as_f64().unwrap(),
+    ));
+    let e = nav_core::rotation::euler_from_c_nb(&q.to_rotation_matrix().into_inner());
+    assert!((e.yaw - last.euler_rad[2]).abs() < 1e-9 && (e.roll - last.euler_rad[0]).abs() < 1e-9);
 }
 
 /// fusiond's logged outputs, each as its exact text (Debug prints every

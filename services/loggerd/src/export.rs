@@ -1,8 +1,11 @@
 //! Export of logs: one CSV per service (columns are the message fields,
 //! arrays as `name_0, name_1, ...`), and MCAP (json message encoding with a
-//! JSON schema per channel, lz4 chunks) that opens in Foxglove. MCAP log
+//! JSON schema per channel, lz4 chunks) that opens in Foxglove, with the
+//! positions and the pose also in Foxglove's well-known schemas
+//! ([`crate::foxglove`]) for its Map and 3D panels. MCAP log
 //! times are wall-clock: `start_unix_ns + (t_ns - start_mono_ns)` from the
 //! log header; messages without a publication time get the header start.
+use crate::foxglove;
 use ldvnav_log::{Header, Record, SERVICES};
 use serde_json::Value;
 use std::borrow::Cow;
@@ -131,8 +134,23 @@ fn json_schema(name: &str, v: &Value) -> Vec<u8> {
         .unwrap_or_default()
 }
 
-/// Write an MCAP file of every message record; returns messages per service.
-pub fn to_mcap(records: &[Record], header: &Header, path: &Path) -> Result<[u64; 8], ExportError> {
+/// Messages an MCAP export wrote.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct McapCounts {
+    /// Per service, [`SERVICES`] order.
+    pub services: [u64; 8],
+    /// Per well-known channel, [`foxglove::CHANNELS`] order.
+    pub well_known: [u64; 3],
+}
+
+/// Write an MCAP file of every message record, and beside them the
+/// well-known channels of [`foxglove`] at most `geo_rate_hz` each (0: none).
+pub fn to_mcap(
+    records: &[Record],
+    header: &Header,
+    path: &Path,
+    geo_rate_hz: f64,
+) -> Result<McapCounts, ExportError> {
     let m = |e: mcap::McapError| ExportError::Mcap(e.to_string());
     let f =
         std::fs::File::create(path).map_err(|e| ExportError::Io(path.display().to_string(), e))?;
@@ -152,7 +170,22 @@ pub fn to_mcap(records: &[Record], header: &Header, path: &Path) -> Result<[u64;
         "ldvnav.DrMsg",
     ];
     let mut channels: [Option<u16>; 8] = [None; 8];
-    let mut counts = [0u64; 8];
+    let mut geo_channels: [Option<u16>; 3] = [None; 3];
+    let mut geo = (geo_rate_hz > 0.0).then(|| foxglove::GeoViews::new(geo_rate_hz));
+    let mut n = McapCounts::default();
+    let channel = |w: &mut mcap::Writer<_>, topic: String, schema: &str, data: Vec<u8>| {
+        let ch = mcap::Channel {
+            topic,
+            schema: Some(Arc::new(mcap::Schema {
+                name: schema.into(),
+                encoding: "jsonschema".into(),
+                data: Cow::Owned(data),
+            })),
+            message_encoding: "json".into(),
+            metadata: BTreeMap::new(),
+        };
+        w.add_channel(&ch).map_err(m)
+    };
     for r in records {
         let Some((s, v, t_ns)) = as_json(r) else {
             continue;
@@ -160,20 +193,14 @@ pub fn to_mcap(records: &[Record], header: &Header, path: &Path) -> Result<[u64;
         let id = match channels[s] {
             Some(id) => id,
             None => {
-                let schema = mcap::Schema {
-                    name: type_names[s].into(),
-                    encoding: "jsonschema".into(),
-                    data: Cow::Owned(json_schema(type_names[s], &v)),
-                };
-                let ch = mcap::Channel {
-                    topic: format!("/ldvnav/{}", SERVICES[s]),
-                    schema: Some(Arc::new(schema)),
-                    message_encoding: "json".into(),
-                    metadata: BTreeMap::new(),
-                };
-                let id = w.add_channel(&ch).map_err(m)?;
-                channels[s] = Some(id);
-                id
+                let schema = json_schema(type_names[s], &v);
+                let id = channel(
+                    &mut w,
+                    format!("/ldvnav/{}", SERVICES[s]),
+                    type_names[s],
+                    schema,
+                )?;
+                *channels[s].insert(id)
             }
         };
         let wall = if t_ns >= header.start_mono_ns {
@@ -184,18 +211,31 @@ pub fn to_mcap(records: &[Record], header: &Header, path: &Path) -> Result<[u64;
                 .saturating_sub(header.start_mono_ns - t_ns)
         };
         let data = serde_json::to_vec(&v).unwrap_or_default();
-        w.write_to_known_channel(
-            &mcap::records::MessageHeader {
-                channel_id: id,
-                sequence: counts[s] as u32,
-                log_time: wall,
-                publish_time: wall,
-            },
-            &data,
-        )
-        .map_err(m)?;
-        counts[s] += 1;
+        let head = |channel_id, sequence: u64| mcap::records::MessageHeader {
+            channel_id,
+            sequence: sequence as u32,
+            log_time: wall,
+            publish_time: wall,
+        };
+        w.write_to_known_channel(&head(id, n.services[s]), &data)
+            .map_err(m)?;
+        n.services[s] += 1;
+        for (c, msg) in geo.as_mut().map(|g| g.push(r, wall)).unwrap_or_default() {
+            let id = match geo_channels[c] {
+                Some(id) => id,
+                None => {
+                    let wk = foxglove::CHANNELS[c];
+                    let schema =
+                        serde_json::to_vec(&foxglove::json_schema(wk.schema)).unwrap_or_default();
+                    *geo_channels[c].insert(channel(&mut w, wk.topic.into(), wk.schema, schema)?)
+                }
+            };
+            let data = serde_json::to_vec(&msg).unwrap_or_default();
+            w.write_to_known_channel(&head(id, n.well_known[c]), &data)
+                .map_err(m)?;
+            n.well_known[c] += 1;
+        }
     }
     w.finish().map_err(m)?;
-    Ok(counts)
+    Ok(n)
 }

@@ -119,8 +119,9 @@ fn rotation_crash_cut_and_exports() {
     );
 
     let mcap_path = dir.path().join("log.mcap");
-    let m = to_mcap(&back, &header, &mcap_path).unwrap();
-    assert_eq!(m.iter().sum::<u64>(), 2000);
+    let m = to_mcap(&back, &header, &mcap_path, 0.0).unwrap();
+    assert_eq!(m.services.iter().sum::<u64>(), 2000);
+    assert_eq!(m.well_known, [0; 3], "none asked for");
     let bytes = std::fs::read(&mcap_path).unwrap();
     let mut per_topic = std::collections::BTreeMap::new();
     for msg in mcap::MessageStream::new(&bytes).unwrap() {

@@ -19,9 +19,13 @@ struct Cli {
     /// Write one CSV per service into this directory.
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Write an MCAP file.
+    /// Write an MCAP file (raw channels plus Foxglove's LocationFix and
+    /// FrameTransform views of the drive).
     #[arg(long)]
     mcap: Option<PathBuf>,
+    /// Rate of the LocationFix / FrameTransform channels, Hz (0: none).
+    #[arg(long, default_value_t = loggerd::foxglove::DEFAULT_RATE_HZ)]
+    geo_rate_hz: f64,
 }
 
 fn main() -> Result<()> {
@@ -71,8 +75,18 @@ fn main() -> Result<()> {
         println!("CSV in {}: {n:?} rows (imu, ldv, driver_status, velocity, nav, calibration, status, dr)", d.display());
     }
     if let Some(m) = &cli.mcap {
-        let n = to_mcap(&records, &header, m)?;
-        println!("MCAP {}: {} messages", m.display(), n.iter().sum::<u64>());
+        if !(cli.geo_rate_hz.is_finite() && cli.geo_rate_hz >= 0.0) {
+            bail!("--geo-rate-hz must be >= 0");
+        }
+        let n = to_mcap(&records, &header, m, cli.geo_rate_hz)?;
+        println!(
+            "MCAP {}: {} messages, {} LocationFix (fusiond), {} LocationFix (deadreckond), {} FrameTransform",
+            m.display(),
+            n.services.iter().sum::<u64>(),
+            n.well_known[0],
+            n.well_known[1],
+            n.well_known[2]
+        );
     }
     Ok(())
 }
