@@ -38,6 +38,10 @@ pub struct ImuSpec {
     pub accel_scale_sigma: f64,
     /// Accelerometer non-orthogonality, rad.
     pub accel_nonorth_sigma_rad: f64,
+    /// States carried as consider (Schmidt) parameters, [`idx::IMU_SF`]
+    /// order: never updated (they keep the data sheet's sigma), their
+    /// uncertainty still flows into the other states' covariance (L.21a).
+    pub consider: [bool; idx::N_IMU_SF],
 }
 
 impl ImuSpec {
@@ -49,6 +53,7 @@ impl ImuSpec {
             gyro_nonorth_sigma_rad: 0.0,
             accel_scale_sigma: 0.0,
             accel_nonorth_sigma_rad: 0.0,
+            consider: [false; idx::N_IMU_SF],
         }
     }
 
@@ -107,6 +112,9 @@ impl Default for ImuSpec {
             gyro_nonorth_sigma_rad: 10.0 * arcsec,
             accel_scale_sigma: 40e-6,
             accel_nonorth_sigma_rad: 10.0 * arcsec,
+            // The yaw rate seen by the forward gyro: a realistic car's
+            // turns alias into it (L.21a).
+            consider: [false, false, true, false, false],
         }
     }
 }

@@ -9,6 +9,10 @@ use nalgebra::{SMatrix, SVector};
 pub struct Kf<const N: usize> {
     /// Error-state covariance.
     pub p: SMatrix<f64, N, N>,
+    /// Consider (Schmidt) states of [`Kf::update_gated`]: their gain rows
+    /// are zero, so they are never updated while their uncertainty stays in
+    /// the covariance of the others (the Joseph form holds for any gain).
+    pub consider: [bool; N],
 }
 
 /// Outcome of one measurement update.
@@ -41,7 +45,10 @@ pub enum Gated<const N: usize, const M: usize = 3> {
 impl<const N: usize> Kf<N> {
     /// From an initial covariance.
     pub fn new(p: SMatrix<f64, N, N>) -> Self {
-        Self { p }
+        Self {
+            p,
+            consider: [false; N],
+        }
     }
 
     /// `P = Phi P Phi^T + Qd`, eq. (K.1), then symmetrise.
@@ -143,7 +150,10 @@ impl<const N: usize> Kf<N> {
         if nis.is_nan() || nis > gate {
             return Gated::Rejected { nis, s };
         }
-        let k = ut * s_inv; // eq. (K.2)
+        let mut k = ut * s_inv; // eq. (K.2)
+        for (i, _) in self.consider.iter().enumerate().filter(|x| *x.1) {
+            k.row_mut(i).fill(0.0); // (K.2s): a consider state's gain
+        }
         let dx = k * z; // eq. (K.3)
 
         // eq. (K.4'): P - K U - (K U)^T + K S K^T = P + X + X^T with

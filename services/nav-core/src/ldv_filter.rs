@@ -105,8 +105,14 @@ impl LdvFilter {
             let v = &mut p[(idx::DK, idx::DK)];
             *v = (*v - cfg.imu.dk_consider_var()).max(1e-14);
         }
+        let mut kf = Kf::new(p);
+        if cfg.imu.estimate {
+            for (i, c) in idx::IMU_SF.zip(cfg.imu.consider) {
+                kf.consider[i] = c;
+            }
+        }
         Self {
-            kf: Kf::new(p),
+            kf,
             cal: cfg.prior,
             cfg,
             counters: LdvCounters::default(),

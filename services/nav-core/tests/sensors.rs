@@ -56,6 +56,16 @@ fn real_sensors_each_alone_and_all_together() {
             r.time_err[1] * 1e6, r.time_err[1] / r.time_sigma[1], z.join(" ")
         );
     }
+    let imu_max: Vec<String> = (0..5)
+        .map(|i| {
+            let m = all
+                .iter()
+                .map(|(r, _)| (r.imu_err[i] / r.imu_sigma[i]).abs())
+                .fold(0.0, f64::max);
+            format!("{m:.2}")
+        })
+        .collect();
+    println!("IMU states (L.21), max |err/sigma|: {}", imu_max.join(" "));
     let results: Vec<RunResult> = all.iter().map(|(r, _)| r.clone()).collect();
     println!("{}", family::table(&results));
     let v = family::verdict_with(&results, false, |_| 2.0);
@@ -70,6 +80,16 @@ fn real_sensors_each_alone_and_all_together() {
                 "seed {}: {} gate lock-outs",
                 r.seed, r.state.counters.lockouts
             ));
+        }
+        // The IMU states are claims too (L.21): inside 4 sigma.
+        for (i, (e, sg)) in r.imu_err.iter().zip(r.imu_sigma).enumerate() {
+            if sg > 0.0 && (e / sg).abs() > 4.0 {
+                bad.push(format!(
+                    "seed {}: IMU state {i} at {:+.1} sigma",
+                    r.seed,
+                    e / sg
+                ));
+            }
         }
         if on.vibration && r.zupts == 0 {
             bad.push(format!("seed {}: no ZUPT with the engine idling", r.seed));

@@ -127,24 +127,15 @@ fn main() {
             tz(1),
             r.state.counters.lockouts,
         );
-        let (g, ac) = (rl.gyro_matrix, rl.accel_matrix);
-        let truth = [
-            g[(2, 2)] - 1.0,
-            g[(0, 2)],
-            g[(1, 2)],
-            ac[(0, 0)] - 1.0,
-            ac[(1, 1)] - 1.0,
-            ac[(0, 1)],
-        ];
-        let est = r.state.imu_scale.x;
-        let sig = r.state.imu_scale_sigma;
+        let (est, sig) = (r.state.imu_scale.x, r.imu_sigma);
         let imu: Vec<String> = (0..5)
             .map(|i| {
                 format!(
-                    "{:+.1}/{:+.1}({:.1})",
+                    "{:+.1}/{:+.1}({:.1}, z {:+.1})",
                     est[i] * 1e6,
-                    truth[i] * 1e6,
-                    sig[i] * 1e6
+                    (est[i] - r.imu_err[i]) * 1e6,
+                    sig[i] * 1e6,
+                    r.imu_err[i] / sig[i]
                 )
             })
             .collect();

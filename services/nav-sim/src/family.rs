@@ -80,6 +80,11 @@ pub struct RunResult {
     /// True scale-factor error of the forward accelerometer (what dk
     /// cannot be told from, (L.23)).
     pub fwd_accel_scale: f64,
+    /// Error of the IMU states, `idx::IMU_SF` order (L.21), and their 1
+    /// sigma (0 when not estimated).
+    pub imu_err: [f64; 5],
+    /// See `imu_err`.
+    pub imu_sigma: [f64; 5],
     /// The final navigator state.
     pub state: NavigatorState,
     /// Drive length, m.
@@ -240,6 +245,17 @@ pub fn judge_state(
     ];
     let c = &st.cal_cov;
     sigma[8] = (c[(6, 6)] + c[(3, 3)] - 2.0 * c[(3, 6)]).max(0.0).sqrt();
+    // measured = (I + E) true: the states are E's (2,2), (0,2), (1,2) of
+    // the gyros and (0,0), (0,1) of the accelerometers.
+    let (g, a) = (cfg.realism.gyro_matrix, cfg.realism.accel_matrix);
+    let imu_true = [
+        g[(2, 2)] - 1.0,
+        g[(0, 2)],
+        g[(1, 2)],
+        a[(0, 0)] - 1.0,
+        a[(0, 1)],
+    ];
+    let imu_err = std::array::from_fn(|i| st.imu_scale.x[i] - imu_true[i]);
     RunResult {
         seed,
         car,
@@ -252,6 +268,8 @@ pub fn judge_state(
         time_err,
         time_sigma: st.clock_sigma,
         fwd_accel_scale: cfg.realism.accel_matrix[(1, 1)] - 1.0,
+        imu_err,
+        imu_sigma: st.imu_scale_sigma,
         state: st,
         distance_m,
     }
