@@ -2,11 +2,19 @@
 # The README's test command: every test of the workspace, optimised build
 # with debug assertions (profile `ci`), so the 40-minute simulated drives
 # run in seconds; then the docs' label check (scripts/check_labels.py). Ends
-# with one total line: "tests: N passed, N failed".
+# with one total line: "tests: N passed, N failed". Makes the Python client's
+# venv first (target/pyvenv, PyPI iceoryx2 0.10) if it is missing.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
+# The Python client's venv (clients/python: the PyPI iceoryx2 bindings), made
+# once in target/pyvenv; its whole-system test says SKIPPED loudly without it.
+py=target/pyvenv/bin/python
+if ! "$py" -c "import iceoryx2" >/dev/null 2>&1; then
+  { python3 -m venv target/pyvenv && "$py" -m pip install -q "iceoryx2==0.10.0"; } >/dev/null 2>&1 ||
+    echo "!! the Python client's venv (iceoryx2 from PyPI) could not be made: its test will say SKIPPED"
+fi
 cargo test --workspace --profile ci --no-fail-fast "$@" 2>&1 | tee "$log"
 rc=${PIPESTATUS[0]}
 passed=$(awk '/^test result:/ { for (i = 1; i < NF; i++) if ($(i+1) ~ /^passed/) s += $i } END { print s + 0 }' "$log")

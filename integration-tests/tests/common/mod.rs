@@ -64,8 +64,29 @@ pub fn start(sys: &mut System, d: &Drive, speed: f64) -> DriveReplay {
     start_with(sys, d, speed, 200)
 }
 
+/// [`start`] with `between` run after the services are READY and before
+/// the drivers start (an app that must see the drive from its start).
+pub fn start_services_then(
+    sys: &mut System,
+    d: &Drive,
+    speed: f64,
+    between: impl FnOnce(&mut System),
+) -> DriveReplay {
+    start_inner(sys, d, speed, 200, between)
+}
+
 /// [`start`] with the logger's fsync period.
 pub fn start_with(sys: &mut System, d: &Drive, speed: f64, fsync_ms: u64) -> DriveReplay {
+    start_inner(sys, d, speed, fsync_ms, |_| {})
+}
+
+fn start_inner(
+    sys: &mut System,
+    d: &Drive,
+    speed: f64,
+    fsync_ms: u64,
+    between: impl FnOnce(&mut System),
+) -> DriveReplay {
     // Subscriber buffers for half a second of wall time at this pace, as
     // the demo's: a logger fsync must not cost samples (400 = 0.1 s at 20x).
     let buffer = ldvnav::replay::replay_buffer(speed, 200.0);
@@ -81,6 +102,7 @@ pub fn start_with(sys: &mut System, d: &Drive, speed: f64, fsync_ms: u64) -> Dri
         .unwrap();
     sys.spawn::<&str>("deadreckond", "deadreckond", &[], true)
         .unwrap();
+    between(sys);
     let r = DriveReplay::new(
         d.candump.clone(),
         d.capture.clone(),
