@@ -1,6 +1,9 @@
 //! Shared by the C-layout tests: compile a program against
 //! `include/ldvnav_types.h` with the system C compiler, run it, and read its
 //! `key value` lines.
+#![allow(dead_code)] // each test uses part of it
+pub mod fields;
+
 use std::collections::HashMap;
 use std::io::Write;
 
