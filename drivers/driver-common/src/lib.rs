@@ -18,5 +18,8 @@ pub use config::{load_config, BadField, Checked, ReplayArgs};
 pub use device_clock::DeviceClock;
 pub use error::DriverError;
 pub use pace::{Due, ReplayPace};
-pub use shell::{Codec, Counts, Shell, Step, OPEN_RETRY, SIGNAL_CHECK_POLLS, STATUS_PERIOD_NS};
+pub use shell::{
+    Codec, Counts, Rx, Shell, Step, OPEN_RETRY, SIGNAL_CHECK_POLLS, STATUS_CHECK_POLLS,
+    STATUS_PERIOD_NS,
+};
 pub use source::{Event, Scripted, Source};

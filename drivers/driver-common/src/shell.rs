@@ -16,6 +16,9 @@ use std::time::Duration;
 pub const STATUS_PERIOD_NS: u64 = 1_000_000_000;
 /// A source that is never idle is checked for signals every this many polls.
 pub const SIGNAL_CHECK_POLLS: u64 = 1024;
+/// The status period is checked while idle and every this many inputs (a
+/// clock read per input would cost more than the decoding).
+pub const STATUS_CHECK_POLLS: u64 = 64;
 /// Wait between two attempts to open a live device.
 pub const OPEN_RETRY: Duration = Duration::from_secs(1);
 
@@ -38,6 +41,21 @@ pub struct Counts {
     pub link_errors: u64,
 }
 
+/// When an input was received: the source's reception time, or (a
+/// recording's input) the shell's clock, read only if the codec asks.
+#[derive(Clone, Copy)]
+pub struct Rx {
+    given: Option<u64>,
+    clock: fn() -> u64,
+}
+
+impl Rx {
+    /// The reception time, CLOCK_MONOTONIC ns.
+    pub fn ns(&self) -> u64 {
+        self.given.unwrap_or_else(self.clock)
+    }
+}
+
 /// A driver's pure part: turns the inputs of its source into samples.
 pub trait Codec {
     /// One input, as the source hands it over.
@@ -46,12 +64,12 @@ pub trait Codec {
     type Sample: Message;
     /// The driver's `ldvnav_types::driver_kind` in its status.
     const KIND: u32;
-    /// Decode one input received at `rx_ns` (CLOCK_MONOTONIC) and hand each
-    /// completed sample to `emit` (the shell sets its sequence number).
+    /// Decode one input received at `rx` and hand each completed sample to
+    /// `emit` (the shell sets its sequence number).
     fn push(
         &mut self,
         input: &Self::Input,
-        rx_ns: u64,
+        rx: Rx,
         emit: &mut dyn FnMut(Self::Sample) -> Result<(), IpcError>,
     ) -> Result<(), IpcError>;
     /// What it counted so far.
@@ -79,6 +97,7 @@ pub struct Shell<C: Codec> {
     clock: fn() -> u64,
     last_status_ns: Option<u64>,
     open_failures: u64,
+    polls: u64,
 }
 
 impl<C: Codec> Shell<C> {
@@ -91,6 +110,7 @@ impl<C: Codec> Shell<C> {
             clock: monotonic_ns,
             last_status_ns: None,
             open_failures: 0,
+            polls: 0,
         })
     }
 
@@ -118,9 +138,12 @@ impl<C: Codec> Shell<C> {
     ) -> Result<Step, DriverError> {
         match src.poll() {
             Event::Ready { rx_ns } => {
-                let rx_ns = rx_ns.unwrap_or_else(self.clock);
+                let rx = Rx {
+                    given: rx_ns,
+                    clock: self.clock,
+                };
                 let samples = &mut self.samples;
-                self.codec.push(src.current(), rx_ns, &mut |mut s| {
+                self.codec.push(src.current(), rx, &mut |mut s| {
                     samples.publish(|seq| {
                         s.set_seq(seq);
                         s
@@ -203,9 +226,27 @@ impl<C: Codec> Shell<C> {
         }
     }
 
-    /// The driver's loop: READY, then poll, publish, report and ping the
-    /// watchdog until the recording ends or a signal arrives; then STOPPING,
-    /// a last status with the link down and the exit line.
+    /// One turn of the driver's loop, without its sleep: [`Shell::step`],
+    /// then the status if its period has passed (checked while idle and every
+    /// [`STATUS_CHECK_POLLS`] inputs). The loop of [`Shell::run`] is this, the
+    /// sleep, the signal check and the watchdog.
+    pub fn turn<S: Source<Item = C::Input> + ?Sized>(
+        &mut self,
+        src: &mut S,
+    ) -> Result<Step, DriverError> {
+        let step = self.step(src)?;
+        self.polls += 1;
+        if step != Step::Busy || self.polls.is_multiple_of(STATUS_CHECK_POLLS) {
+            self.report(src.is_up(), src.link_errors(), false)?;
+        }
+        Ok(step)
+    }
+
+    /// The driver's loop: READY, then [`Shell::turn`], sleeping while the
+    /// source is idle and pinging the watchdog, until the recording ends or a
+    /// signal arrives (checked while idle and every [`SIGNAL_CHECK_POLLS`]
+    /// inputs); then STOPPING, a last status with the link down and the exit
+    /// line.
     pub fn run<S: Source<Item = C::Input> + ?Sized>(
         &mut self,
         node: &Node<ipc::Service>,
@@ -213,14 +254,19 @@ impl<C: Codec> Shell<C> {
     ) -> Result<(), DriverError> {
         let mut sd = ldvnav_daemon::SystemdNotifier::new();
         sd.ready();
-        let mut polls = 0u64;
         let ended = loop {
-            let step = match self.step(src) {
+            let step = match self.turn(src) {
                 Ok(s) => s,
                 Err(e) => break Err(e),
             };
             match step {
-                Step::Busy => {}
+                Step::Busy => {
+                    if self.polls.is_multiple_of(SIGNAL_CHECK_POLLS)
+                        && node.wait(Duration::ZERO).is_err()
+                    {
+                        break Ok(());
+                    }
+                }
                 Step::Wait(d) => {
                     if node.wait(d).is_err() {
                         break Ok(()); // SIGTERM / SIGINT
@@ -228,12 +274,9 @@ impl<C: Codec> Shell<C> {
                 }
                 Step::End => break Ok(()),
             }
-            polls += 1;
-            if polls.is_multiple_of(SIGNAL_CHECK_POLLS) && node.wait(Duration::ZERO).is_err() {
-                break Ok(());
+            if step != Step::Busy || self.polls.is_multiple_of(STATUS_CHECK_POLLS) {
+                sd.ping();
             }
-            self.report(src.is_up(), src.link_errors(), false)?;
-            sd.ping();
         };
         sd.stopping();
         self.report(false, src.link_errors(), true)?;

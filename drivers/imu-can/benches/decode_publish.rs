@@ -1,8 +1,8 @@
 //! Cost per IMU sample on the driver's hot path: reassembly + decode of five
-//! classic frames; and the real shell's loop body around it (one step per
-//! frame through the IMU codec, zero-copy iceoryx2 publish with event
-//! notification to one connected subscriber that receives it, the throttled
-//! status check).
+//! classic frames; and the real shell's loop body around it (`Shell::turn`
+//! per frame: the IMU codec, zero-copy iceoryx2 publish with event
+//! notification to one connected subscriber that receives it, the status
+//! check).
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use driver_common::{Scripted, Shell, Step};
 use imu_can::candump::RxFrame;
@@ -42,14 +42,18 @@ fn bench(c: &mut Criterion) {
     let sub = subscriber::<ImuSample>(&nd, ldvnav_types::service::IMU).unwrap();
     let mut shell = Shell::open(&nd, ImuCodec::new(ids, 0.005)).unwrap();
     let mut src = Scripted::<RxFrame>::new(frames);
-    g.bench_function("shell step (decode+publish)+receive", |b| {
+    g.bench_function("shell turn (decode+publish)+receive", |b| {
         b.iter(|| {
             src.rewind();
+            let mut seen = shell.published();
             loop {
-                let step = shell.step(&mut src).unwrap();
-                shell.report(true, 0, false).unwrap();
-                while let Some(x) = sub.receive().unwrap() {
-                    black_box(x.seq);
+                let step = shell.turn(&mut src).unwrap();
+                // The subscriber takes each sample as it is published.
+                if shell.published() != seen {
+                    seen = shell.published();
+                    while let Some(x) = sub.receive().unwrap() {
+                        black_box(x.seq);
+                    }
                 }
                 if step == Step::End {
                     break;

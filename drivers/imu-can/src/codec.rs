@@ -5,7 +5,7 @@
 use crate::candump::{FrameKind, RxFrame};
 use crate::proto::status;
 use crate::{CanIds, Reassembler};
-use driver_common::{Codec, Counts, DeviceClock};
+use driver_common::{Codec, Counts, DeviceClock, Rx};
 use ldvnav_ipc::IpcError;
 use ldvnav_types::{driver_kind, imu_flags, ImuSample, SCHEMA_VERSION};
 
@@ -39,11 +39,11 @@ impl Codec for ImuCodec {
     type Sample = ImuSample;
     const KIND: u32 = driver_kind::IMU_CAN;
 
-    /// `rx_ns`: reception time of the frame that completes a sample.
+    /// `rx`: reception time of the frame that completes a sample.
     fn push(
         &mut self,
         f: &RxFrame,
-        rx_ns: u64,
+        rx: Rx,
         emit: &mut dyn FnMut(ImuSample) -> Result<(), IpcError>,
     ) -> Result<(), IpcError> {
         match f.kind {
@@ -69,7 +69,7 @@ impl Codec for ImuCodec {
             schema: SCHEMA_VERSION,
             flags,
             seq: 0,
-            t_ns: rx_ns,
+            t_ns: rx.ns(),
             device_t_us: self.device_clock.unwrap(d.rec.device_t_us),
             device_counter: u32::from(d.rec.counter),
             reserved: 0,

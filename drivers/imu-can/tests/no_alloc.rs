@@ -1,9 +1,8 @@
 //! Zero allocations per sample after start-up on the driver's hot path: the
-//! body of the real shell's loop (`driver_common::Shell` around the IMU
-//! codec: one step of CAN reassembly, decode and zero-copy publish with event
-//! notification, then the throttled status check) to a connected subscriber,
-//! and the subscriber's receive. A counting global
-//! allocator (per thread) sees every allocation.
+//! real shell's loop body (`Shell::turn` around the IMU codec: CAN
+//! reassembly, decode, zero-copy publish with event notification, the status
+//! check) to a connected subscriber, and the subscriber's receive. A counting
+//! global allocator (per thread) sees every allocation.
 use driver_common::{Scripted, Shell, Step};
 use imu_can::candump::RxFrame;
 use imu_can::proto::ImuRecord;
@@ -52,8 +51,7 @@ fn decode_publish_receive_allocate_nothing_per_sample() {
     let mut src = Scripted::<RxFrame>::new(script(ids, 4900));
     let mut received = 0u64;
     let mut run = |src: &mut Scripted<RxFrame>, shell: &mut Shell<ImuCodec>| loop {
-        let step = shell.step(src).unwrap();
-        shell.report(true, 0, false).unwrap();
+        let step = shell.turn(src).unwrap();
         while let Some(x) = sub.receive().unwrap() {
             std::hint::black_box(x.seq);
             received += 1;

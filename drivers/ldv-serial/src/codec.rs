@@ -4,7 +4,7 @@
 //! counters of the driver's status.
 use crate::proto::status;
 use crate::Framer;
-use driver_common::{Codec, Counts, DeviceClock};
+use driver_common::{Codec, Counts, DeviceClock, Rx};
 use ldvnav_ipc::IpcError;
 use ldvnav_types::{driver_kind, ldv_flags, LdvSample, SCHEMA_VERSION};
 
@@ -32,13 +32,14 @@ impl Codec for LdvCodec {
     type Sample = LdvSample;
     const KIND: u32 = driver_kind::LDV_SERIAL;
 
-    /// `rx_ns`: reception time of the chunk, given to every frame it completes.
+    /// `rx`: reception time of the chunk, given to every frame it completes.
     fn push(
         &mut self,
         data: &[u8],
-        rx_ns: u64,
+        rx: Rx,
         emit: &mut dyn FnMut(LdvSample) -> Result<(), IpcError>,
     ) -> Result<(), IpcError> {
+        let mut t_ns = None; // one clock read per chunk, if any frame completes
         for &b in data {
             let Some(d) = self.framer.push(b) else {
                 continue;
@@ -57,7 +58,7 @@ impl Codec for LdvCodec {
                 schema: SCHEMA_VERSION,
                 flags,
                 seq: 0,
-                t_ns: rx_ns,
+                t_ns: *t_ns.get_or_insert_with(|| rx.ns()),
                 device_t_us: self.device_clock.unwrap(d.frame.device_t_us),
                 device_counter: u32::from(d.frame.counter),
                 device_status: u32::from(d.frame.status),
