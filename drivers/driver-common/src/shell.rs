@@ -17,8 +17,9 @@ pub const STATUS_PERIOD_NS: u64 = 1_000_000_000;
 /// A source that is never idle is checked for signals every this many polls.
 pub const SIGNAL_CHECK_POLLS: u64 = 1024;
 /// The status period is checked while idle and every this many inputs (a
-/// clock read per input would cost more than the decoding).
-pub const STATUS_CHECK_POLLS: u64 = 64;
+/// clock read per input would cost more than the decoding; 16 reads of a
+/// 100 Hz serial port are 0.16 s, so the status stays close to once a second).
+pub const STATUS_CHECK_POLLS: u64 = 16;
 /// Wait between two attempts to open a live device.
 pub const OPEN_RETRY: Duration = Duration::from_secs(1);
 
