@@ -204,6 +204,40 @@ mod tests {
     use nalgebra::{Matrix2, Matrix3, Vector1, Vector3};
     use proptest::prelude::*;
 
+    /// (K.2s): a consider state is not updated and keeps its variance, and
+    /// P is the dense Joseph form (K.4) with that state's gain row zeroed.
+    #[test]
+    fn a_consider_state_keeps_its_variance_and_p_is_the_suboptimal_joseph_form() {
+        let a = SMatrix::<f64, 5, 5>::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 * 0.3 - 0.5);
+        let p0 = a * a.transpose() + SMatrix::<f64, 5, 5>::identity() * 0.2;
+        let h = SMatrix::<f64, 2, 5>::from_row_slice(&[
+            1.0, 0.5, 0.0, -0.3, 0.0, //
+            0.0, 0.8, 1.0, 0.0, 0.4,
+        ]);
+        let r = Matrix2::new(0.1, 0.0, 0.0, 0.2);
+        let z = SVector::<f64, 2>::new(0.3, -0.2);
+        let mut kf = Kf::new(p0);
+        kf.consider[1] = true;
+        let Gated::Updated(out) = kf.update_gated(&z, &h, &r, 1e9) else {
+            panic!("not updated");
+        };
+        assert_eq!(out.dx[1], 0.0, "a consider state is never updated");
+        assert!((kf.p[(1, 1)] - p0[(1, 1)]).abs() < 1e-14, "it keeps its variance");
+        let s = h * p0 * h.transpose() + r;
+        let mut k = p0 * h.transpose() * s.try_inverse().unwrap();
+        k.row_mut(1).fill(0.0);
+        let ikh = SMatrix::<f64, 5, 5>::identity() - k * h;
+        let want = ikh * p0 * ikh.transpose() + k * r * k.transpose();
+        assert!((kf.p - want).abs().max() < 1e-12, "{}", kf.p - want);
+        assert!((out.dx - k * z).abs().max() < 1e-14);
+        // The other states learn less than with every state estimated.
+        let mut all = Kf::new(p0);
+        let _ = all.update_gated(&z, &h, &r, 1e9);
+        for i in [0, 2, 3, 4] {
+            assert!(kf.p[(i, i)] >= all.p[(i, i)] - 1e-14, "state {i}");
+        }
+    }
+
     #[test]
     fn scalar_update_matches_closed_form() {
         let mut kf = Kf::<1>::new(SMatrix::<f64, 1, 1>::new(4.0));
