@@ -222,7 +222,10 @@ mod tests {
             panic!("not updated");
         };
         assert_eq!(out.dx[1], 0.0, "a consider state is never updated");
-        assert!((kf.p[(1, 1)] - p0[(1, 1)]).abs() < 1e-14, "it keeps its variance");
+        assert!(
+            (kf.p[(1, 1)] - p0[(1, 1)]).abs() < 1e-14,
+            "it keeps its variance"
+        );
         let s = h * p0 * h.transpose() + r;
         let mut k = p0 * h.transpose() * s.try_inverse().unwrap();
         k.row_mut(1).fill(0.0);
