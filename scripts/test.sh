@@ -3,17 +3,19 @@
 # with debug assertions (profile `ci`), so the 40-minute simulated drives
 # run in seconds; then the docs' label check (scripts/check_labels.py). Ends
 # with one total line: "tests: N passed, N failed". Makes the Python client's
-# venv first (target/pyvenv, PyPI iceoryx2 0.10) if it is missing.
+# venv first (target/pyvenv: PyPI iceoryx2 0.10 and websockets, from
+# clients/python/requirements.txt) if it is missing.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-# The Python client's venv (clients/python: the PyPI iceoryx2 bindings), made
-# once in target/pyvenv; its whole-system test says SKIPPED loudly without it.
+# The Python client's venv (clients/python: the PyPI iceoryx2 bindings, and
+# websockets for the Foxglove bridge's test), made once in target/pyvenv;
+# the tests that need it say SKIPPED loudly without it.
 py=target/pyvenv/bin/python
-if ! "$py" -c "import iceoryx2" >/dev/null 2>&1; then
-  { python3 -m venv target/pyvenv && "$py" -m pip install -q "iceoryx2==0.10.0"; } >/dev/null 2>&1 ||
-    echo "!! the Python client's venv (iceoryx2 from PyPI) could not be made: its test will say SKIPPED"
+if ! "$py" -c "import iceoryx2, websockets" >/dev/null 2>&1; then
+  { python3 -m venv target/pyvenv && "$py" -m pip install -q -r clients/python/requirements.txt; } >/dev/null 2>&1 ||
+    echo "!! the Python venv (iceoryx2, websockets from PyPI) could not be made: its tests will say SKIPPED"
 fi
 cargo test --workspace --profile ci --no-fail-fast "$@" 2>&1 | tee "$log"
 rc=${PIPESTATUS[0]}

@@ -204,7 +204,7 @@ fn whole_pipeline_on_a_short_drive() {
 /// the truth's, and its rotation is fusiond's attitude; deadreckond's fixes
 /// are there too.
 fn mcap_views_follow_the_drive(records: &[Record], d: &common::Drive, dir: &std::path::Path) {
-    use loggerd::foxglove::{DEFAULT_RATE_HZ, FRAME_TRANSFORM, LOCATION_FIX};
+    use ldvnav_views::geo::{DEFAULT_RATE_HZ, FRAME_TRANSFORM, LOCATION_FIX};
     let first = std::fs::read_dir(&d.log_dir)
         .unwrap()
         .flatten()
@@ -218,6 +218,7 @@ fn mcap_views_follow_the_drive(records: &[Record], d: &common::Drive, dir: &std:
     let n = loggerd::export::to_mcap(records, &header, &path, DEFAULT_RATE_HZ).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     let (mut fixes, mut dr_fixes, mut poses) = (Vec::new(), 0, Vec::new());
+    let (mut cal_views, mut plots) = (Vec::new(), [0u64; 4]);
     for msg in mcap::MessageStream::new(&bytes).unwrap() {
         let msg = msg.unwrap();
         let schema = msg
@@ -231,6 +232,16 @@ fn mcap_views_follow_the_drive(records: &[Record], d: &common::Drive, dir: &std:
             ("/fusiond/location", LOCATION_FIX) => fixes.push(v),
             ("/deadreckond/location", LOCATION_FIX) => dr_fixes += 1,
             ("/tf", FRAME_TRANSFORM) => poses.push(v),
+            (t, s) if ldvnav_views::plots::CHANNELS.iter().any(|c| c.topic == t) => {
+                let i = ldvnav_views::plots::CHANNELS
+                    .iter()
+                    .position(|c| c.topic == t && c.schema == s)
+                    .unwrap_or_else(|| panic!("{t} with schema {s}"));
+                plots[i] += 1;
+                if i == 0 {
+                    cal_views.push(v);
+                }
+            }
             (t, _) => assert!(
                 t.starts_with("/ldvnav/"),
                 "unexpected channel {t} ({schema})"
@@ -251,9 +262,31 @@ fn mcap_views_follow_the_drive(records: &[Record], d: &common::Drive, dir: &std:
         poses.len()
     );
     assert_eq!(
-        n.well_known,
+        n.views[..3],
         [fixes.len() as u64, dr_fixes, poses.len() as u64]
     );
+    assert_eq!(n.views[3..], plots);
+    println!("MCAP plot channels (calibration, velocity, status, drivers): {plots:?}");
+    // Every calibration view is one of fusiond's calibration messages, in
+    // order, in display units; the plots of the health and drivers are there.
+    let cal: Vec<&CalibrationMsg> = records
+        .iter()
+        .filter_map(|r| match r {
+            Record::Calibration(m) => Some(m),
+            _ => None,
+        })
+        .collect();
+    assert!(!cal_views.is_empty() && cal_views.len() <= cal.len());
+    let mut it = cal.iter();
+    for v in &cal_views {
+        let phi_x = v["phi_x_deg"]["value"].as_f64().unwrap();
+        let l_bg_y = v["l_bg_y_m"]["value"].as_f64().unwrap();
+        it.find(|m| {
+            m.values[0] * ldvnav_views::plots::PARAMS[0].1 == phi_x && m.values[4] == l_bg_y
+        })
+        .expect("a calibration view that is no calibration message, or out of order");
+    }
+    assert!(plots[1] > 0 && plots[2] > 0 && plots[3] > 0, "{plots:?}");
     assert!((fixes.len() as f64 - span_s * DEFAULT_RATE_HZ).abs() <= 2.0);
     assert!(dr_fixes as f64 > 0.8 * span_s * DEFAULT_RATE_HZ);
     // Every fix is one of fusiond's positions, in order, with its sigmas.

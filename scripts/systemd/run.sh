@@ -15,7 +15,7 @@ bin=${1:-$repo/target/ci}
 cache=${LDVNAV_SD_CACHE:-$repo/target/systemd-cache}
 speed=${LDVNAV_SD_SPEED:-8}
 [ -f "$cache/root.tar" ] || { echo "systemd root missing: run scripts/systemd/prepare.sh" >&2; exit 1; }
-for b in imu-can-driver ldv-serial-driver fusiond deadreckond loggerd ldvnav-log-export ldvnav examples/monitor; do
+for b in imu-can-driver ldv-serial-driver fusiond deadreckond loggerd ldvnav-foxglove ldvnav-log-export ldvnav examples/monitor; do
   [ -x "$bin/$b" ] || { echo "missing $bin/$b" >&2; exit 1; }
 done
 work=$(mktemp -d /tmp/ldvnav-systemd.XXXXXX)
@@ -54,7 +54,7 @@ install -d -m 0755 "$R/var/lib/ldvnav-replay"
 chmod 0644 "$R"/var/lib/ldvnav-replay/*
 
 # --- install as docs/install.md says (its paths, inside the container's root)
-install -m 0755 "$bin"/{imu-can-driver,ldv-serial-driver,fusiond,deadreckond,loggerd,ldvnav-log-export} "$R/usr/local/bin/"
+install -m 0755 "$bin"/{imu-can-driver,ldv-serial-driver,fusiond,deadreckond,loggerd,ldvnav-foxglove,ldvnav-log-export} "$R/usr/local/bin/"
 install -m 0644 "$repo"/deploy/systemd/*.service "$repo/deploy/systemd/ldvnav.target" "$R/etc/systemd/system/"
 install -D -m 0644 "$repo/deploy/systemd/ldvnav-sysusers.conf" "$R/etc/sysusers.d/ldvnav.conf"
 install -D -m 0644 "$repo/deploy/systemd/ldvnav-tmpfiles.conf" "$R/etc/tmpfiles.d/ldvnav.conf"
@@ -207,6 +207,36 @@ others_untouched() { # the unit that was hit
     [ "$(prop "$u" NRestarts)" = "${NR[$u]}" ] || fail "$u's restart count moved when $1 was hit"
   done
 }
+# --- 3a. the Foxglove bridge: started on demand, serves both protocol names, kill -9 costs nothing
+c systemctl start ldvnav-foxglove.service
+for _ in $(seq 100); do [ "$(prop foxglove ActiveState)" = active ] && break; sleep 0.1; done
+[ "$(prop foxglove ActiveState)" = active ] || fail "ldvnav-foxglove not active (READY) 10 s after systemctl start"
+fpid=$(prop foxglove MainPID)
+c grep -Eq "^Uid:\s+$uid\s" "/proc/$fpid/status" || fail "ldvnav-foxglove does not run as ldvnav"
+c grep -Eq '^CapEff:\s+0+$' "/proc/$fpid/status" || fail "ldvnav-foxglove has capabilities"
+# A WebSocket upgrade offering the protocol's original name, from inside the container.
+handshake() {
+  c timeout 5 bash -c 'exec 3<>/dev/tcp/127.0.0.1/8765 || exit 1
+    printf "GET / HTTP/1.1\r\nHost: localhost\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n" >&3
+    head -c 2000 <&3' 2>/dev/null || true
+}
+for _ in $(seq 50); do hs=$(handshake); [[ $hs == *"101 Switching Protocols"* ]] && break; sleep 0.1; done
+[[ $hs == *"101 Switching Protocols"* ]] || fail "the bridge did not upgrade a WebSocket on 127.0.0.1:8765: ${hs:0:200}"
+printf '%s' "$hs" | grep -qi '^sec-websocket-protocol: foxglove.websocket.v1' || fail "the bridge answered another protocol name"
+printf '%s' "$hs" | grep -q '"op":"serverInfo"' || fail "no serverInfo from the bridge"
+ok "ldvnav-foxglove (User=ldvnav, no capabilities) READY and serving ws://127.0.0.1:8765: 101, foxglove.websocket.v1, serverInfo"
+snapshot
+c kill -9 "$fpid"
+t=$(now)
+for _ in $(seq 150); do p=$(prop foxglove MainPID); [ "$p" != 0 ] && [ "$p" != "$fpid" ] && [ "$(prop foxglove ActiveState)" = active ] && break; sleep 0.1; done
+[ "$(prop foxglove MainPID)" != "$fpid" ] && [ "$(prop foxglove ActiveState)" = active ] || fail "ldvnav-foxglove not restarted after kill -9"
+dt=$(since "$t")
+sleep 1
+others_untouched foxglove
+for _ in $(seq 50); do hs=$(handshake); [[ $hs == *"101 Switching Protocols"* ]] && break; sleep 0.1; done
+[[ $hs == *"101 Switching Protocols"* ]] || fail "the restarted bridge does not serve"
+ok "kill -9 ldvnav-foxglove: restarted in $dt s and serving again, no other unit restarted"
+
 for v in loggerd imu-can ldv-serial deadreckond fusiond; do
   snapshot
   t=$(now)
@@ -253,6 +283,8 @@ for u in $UNITS; do
   [ "$(prop "$u" ActiveState)" = inactive ] || fail "$u is $(prop "$u" ActiveState) after the stop"
   [ "$(prop "$u" Result)" = success ] || fail "$u stopped with result $(prop "$u" Result)"
 done
+[ "$(prop foxglove ActiveState)" = inactive ] && [ "$(prop foxglove Result)" = success ] ||
+  fail "ldvnav-foxglove did not stop cleanly with ldvnav.target (PartOf=): $(prop foxglove ActiveState) $(prop foxglove Result)"
 g1=$(gen)
 [ "$g1" -gt "$g0" ] || fail "no calibration saved at the stop (generation $g0 -> $g1)"
 c journalctl --no-pager -u ldvnav-fusiond.service -o json > "$work/fusiond.json"

@@ -13,15 +13,23 @@ use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
 
 /// The process binaries of the system.
-pub const BINARIES: [&str; 5] = [
+pub const BINARIES: [&str; 6] = [
     "imu-can-driver",
     "ldv-serial-driver",
     "fusiond",
     "deadreckond",
     "loggerd",
+    "ldvnav-foxglove",
 ];
 /// The package of each of [`BINARIES`].
-const PACKAGES: [&str; 5] = ["imu-can", "ldv-serial", "fusiond", "deadreckond", "loggerd"];
+const PACKAGES: [&str; 6] = [
+    "imu-can",
+    "ldv-serial",
+    "fusiond",
+    "deadreckond",
+    "loggerd",
+    "ldvnav-foxglove",
+];
 
 /// Where the binaries are.
 #[derive(Debug, Clone)]

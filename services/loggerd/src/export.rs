@@ -1,11 +1,10 @@
 //! Export of logs: one CSV per service (columns are the message fields,
 //! arrays as `name_0, name_1, ...`), and MCAP (json message encoding with a
 //! JSON schema per channel, lz4 chunks) that opens in Foxglove, with the
-//! positions and the pose also in Foxglove's well-known schemas
-//! ([`crate::foxglove`]) for its Map and 3D panels. MCAP log
+//! positions and the pose also in Foxglove's well-known schemas and the
+//! plot channels of [`ldvnav_views`] for its Map, 3D and Plot panels. MCAP log
 //! times are wall-clock: `start_unix_ns + (t_ns - start_mono_ns)` from the
 //! log header; messages without a publication time get the header start.
-use crate::foxglove;
 use ldvnav_log::{Header, Record, SERVICES};
 use serde_json::Value;
 use std::borrow::Cow;
@@ -117,21 +116,7 @@ pub fn to_csv(records: &[Record], dir: &Path) -> Result<[u64; 8], ExportError> {
 }
 
 fn json_schema(name: &str, v: &Value) -> Vec<u8> {
-    let mut props = serde_json::Map::new();
-    if let Value::Object(m) = v {
-        for (k, x) in m {
-            let t = match x {
-                Value::Array(_) => {
-                    serde_json::json!({"type": "array", "items": {"type": "number"}})
-                }
-                Value::Bool(_) => serde_json::json!({"type": "boolean"}),
-                _ => serde_json::json!({"type": "number"}),
-            };
-            props.insert(k.clone(), t);
-        }
-    }
-    serde_json::to_vec(&serde_json::json!({"title": name, "type": "object", "properties": props}))
-        .unwrap_or_default()
+    serde_json::to_vec(&ldvnav_views::schema_of(name, v)).unwrap_or_default()
 }
 
 /// Messages an MCAP export wrote.
@@ -139,12 +124,12 @@ fn json_schema(name: &str, v: &Value) -> Vec<u8> {
 pub struct McapCounts {
     /// Per service, [`SERVICES`] order.
     pub services: [u64; 8],
-    /// Per well-known channel, [`foxglove::CHANNELS`] order.
-    pub well_known: [u64; 3],
+    /// Per view channel, [`ldvnav_views::channels`] order.
+    pub views: [u64; ldvnav_views::N_CHANNELS],
 }
 
 /// Write an MCAP file of every message record, and beside them the
-/// well-known channels of [`foxglove`] at most `geo_rate_hz` each (0: none).
+/// view channels of [`ldvnav_views`] at most `geo_rate_hz` each (0: none).
 pub fn to_mcap(
     records: &[Record],
     header: &Header,
@@ -170,8 +155,9 @@ pub fn to_mcap(
         "ldvnav.DrMsg",
     ];
     let mut channels: [Option<u16>; 8] = [None; 8];
-    let mut geo_channels: [Option<u16>; 3] = [None; 3];
-    let mut geo = (geo_rate_hz > 0.0).then(|| foxglove::GeoViews::new(geo_rate_hz));
+    let mut view_channels: [Option<u16>; ldvnav_views::N_CHANNELS] =
+        [None; ldvnav_views::N_CHANNELS];
+    let mut views = (geo_rate_hz > 0.0).then(|| ldvnav_views::Views::new(geo_rate_hz));
     let mut n = McapCounts::default();
     let channel = |w: &mut mcap::Writer<_>, topic: String, schema: &str, data: Vec<u8>| {
         let ch = mcap::Channel {
@@ -220,20 +206,20 @@ pub fn to_mcap(
         w.write_to_known_channel(&head(id, n.services[s]), &data)
             .map_err(m)?;
         n.services[s] += 1;
-        for (c, msg) in geo.as_mut().map(|g| g.push(r, wall)).unwrap_or_default() {
-            let id = match geo_channels[c] {
+        for (c, msg) in views.as_mut().map(|g| g.push(r, wall)).unwrap_or_default() {
+            let id = match view_channels[c] {
                 Some(id) => id,
                 None => {
-                    let wk = foxglove::CHANNELS[c];
+                    let ch = ldvnav_views::channels()[c];
                     let schema =
-                        serde_json::to_vec(&foxglove::json_schema(wk.schema)).unwrap_or_default();
-                    *geo_channels[c].insert(channel(&mut w, wk.topic.into(), wk.schema, schema)?)
+                        serde_json::to_vec(&ldvnav_views::channel_schema(c)).unwrap_or_default();
+                    *view_channels[c].insert(channel(&mut w, ch.topic.into(), ch.schema, schema)?)
                 }
             };
             let data = serde_json::to_vec(&msg).unwrap_or_default();
-            w.write_to_known_channel(&head(id, n.well_known[c]), &data)
+            w.write_to_known_channel(&head(id, n.views[c]), &data)
                 .map_err(m)?;
-            n.well_known[c] += 1;
+            n.views[c] += 1;
         }
     }
     w.finish().map_err(m)?;

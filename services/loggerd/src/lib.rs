@@ -8,7 +8,6 @@
 #![forbid(unsafe_code)]
 
 pub mod export;
-pub mod foxglove;
 
 /// A batch is cut short so that no stream brings more samples than this
 /// into it (a quarter of a subscriber's default 400-sample buffer).

@@ -121,7 +121,7 @@ fn rotation_crash_cut_and_exports() {
     let mcap_path = dir.path().join("log.mcap");
     let m = to_mcap(&back, &header, &mcap_path, 0.0).unwrap();
     assert_eq!(m.services.iter().sum::<u64>(), 2000);
-    assert_eq!(m.well_known, [0; 3], "none asked for");
+    assert_eq!(m.views, [0; ldvnav_views::N_CHANNELS], "none asked for");
     let bytes = std::fs::read(&mcap_path).unwrap();
     let mut per_topic = std::collections::BTreeMap::new();
     for msg in mcap::MessageStream::new(&bytes).unwrap() {

@@ -19,13 +19,13 @@ struct Cli {
     /// Write one CSV per service into this directory.
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Write an MCAP file (raw channels plus Foxglove's LocationFix and
-    /// FrameTransform views of the drive).
+    /// Write an MCAP file (raw channels plus the views of the drive:
+    /// Foxglove's LocationFix and FrameTransform, and the plot channels).
     #[arg(long)]
     mcap: Option<PathBuf>,
-    /// Rate of the LocationFix / FrameTransform channels, Hz (0: none).
-    #[arg(long, default_value_t = loggerd::foxglove::DEFAULT_RATE_HZ)]
-    geo_rate_hz: f64,
+    /// Most messages per second of each view channel, Hz (0: none).
+    #[arg(long, alias = "geo-rate-hz", default_value_t = ldvnav_views::geo::DEFAULT_RATE_HZ)]
+    view_rate_hz: f64,
 }
 
 fn main() -> Result<()> {
@@ -75,17 +75,20 @@ fn main() -> Result<()> {
         println!("CSV in {}: {n:?} rows (imu, ldv, driver_status, velocity, nav, calibration, status, dr)", d.display());
     }
     if let Some(m) = &cli.mcap {
-        if !(cli.geo_rate_hz.is_finite() && cli.geo_rate_hz >= 0.0) {
-            bail!("--geo-rate-hz must be >= 0");
+        if !(cli.view_rate_hz.is_finite() && cli.view_rate_hz >= 0.0) {
+            bail!("--view-rate-hz must be >= 0");
         }
-        let n = to_mcap(&records, &header, m, cli.geo_rate_hz)?;
+        let n = to_mcap(&records, &header, m, cli.view_rate_hz)?;
+        let views: Vec<String> = ldvnav_views::channels()
+            .iter()
+            .zip(n.views)
+            .map(|(c, k)| format!("{k} {} ({})", c.topic, c.schema))
+            .collect();
         println!(
-            "MCAP {}: {} messages, {} LocationFix (fusiond), {} LocationFix (deadreckond), {} FrameTransform",
+            "MCAP {}: {} messages; views: {}",
             m.display(),
             n.services.iter().sum::<u64>(),
-            n.well_known[0],
-            n.well_known[1],
-            n.well_known[2]
+            views.join(", ")
         );
     }
     Ok(())

@@ -1,10 +1,11 @@
-//! The drive in Foxglove's well-known schemas, JSON-encoded beside the raw
-//! channels of an MCAP export (docs/formats.md, "MCAP"): `foxglove.LocationFix`
+//! The drive in Foxglove's well-known schemas, JSON-encoded (docs/services.md,
+//! "Foxglove"), for the MCAP export and the live bridge: `foxglove.LocationFix`
 //! for fusiond's and deadreckond's positions (degrees; the ENU position
 //! covariance from fusiond's sigmas) and `foxglove.FrameTransform` for the
 //! vehicle pose (body frame b: right, forward, up) in a local ENU `world`
 //! frame whose origin is the first navigation fix, so a log opens in the Map
 //! and 3D panels. Decimated to what a viewer needs. Pure: records in, JSON out.
+use crate::ViewChannel;
 use ldvnav_log::Record;
 use ldvnav_types::{dr_flags, nav_flags};
 use nav_core::earth::enu_offset;
@@ -23,26 +24,17 @@ pub const VEHICLE_FRAME: &str = "vehicle";
 /// Default rate of the well-known channels, Hz.
 pub const DEFAULT_RATE_HZ: f64 = 10.0;
 
-/// One well-known channel: its topic and schema name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct WellKnownChannel {
-    /// MCAP topic.
-    pub topic: &'static str,
-    /// Foxglove schema name.
-    pub schema: &'static str,
-}
-
 /// The channels, in the index order of [`GeoViews::push`]'s output.
-pub const CHANNELS: [WellKnownChannel; 3] = [
-    WellKnownChannel {
+pub const CHANNELS: [ViewChannel; 3] = [
+    ViewChannel {
         topic: "/fusiond/location",
         schema: LOCATION_FIX,
     },
-    WellKnownChannel {
+    ViewChannel {
         topic: "/deadreckond/location",
         schema: LOCATION_FIX,
     },
-    WellKnownChannel {
+    ViewChannel {
         topic: "/tf",
         schema: FRAME_TRANSFORM,
     },
