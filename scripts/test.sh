@@ -13,9 +13,9 @@ trap 'rm -f "$log"' EXIT
 # websockets for the Foxglove bridge's test), made once in target/pyvenv;
 # the tests that need it say SKIPPED loudly without it.
 py=target/pyvenv/bin/python
-if ! "$py" -c "import iceoryx2, websockets" >/dev/null 2>&1; then
+if ! "$py" -c "import iceoryx2, websockets, cantools" >/dev/null 2>&1; then
   { python3 -m venv target/pyvenv && "$py" -m pip install -q -r clients/python/requirements.txt; } >/dev/null 2>&1 ||
-    echo "!! the Python venv (iceoryx2, websockets from PyPI) could not be made: its tests will say SKIPPED"
+    echo "!! the Python venv (iceoryx2, websockets, cantools from PyPI) could not be made: its tests will say SKIPPED"
 fi
 cargo test --workspace --profile ci --no-fail-fast "$@" 2>&1 | tee "$log"
 rc=${PIPESTATUS[0]}

@@ -51,6 +51,14 @@ pub struct Rx {
 }
 
 impl Rx {
+    /// An input received at `ns` (a codec's unit tests, which run without a shell).
+    pub fn at(ns: u64) -> Self {
+        Self {
+            given: Some(ns),
+            clock: || 0,
+        }
+    }
+
     /// The reception time, CLOCK_MONOTONIC ns.
     pub fn ns(&self) -> u64 {
         self.given.unwrap_or_else(self.clock)

@@ -10,6 +10,7 @@
 pub mod candump;
 pub mod codec;
 mod config;
+pub mod dbc;
 pub mod live;
 pub mod proto;
 pub mod reassembly;
@@ -17,5 +18,6 @@ pub mod source;
 
 pub use codec::ImuCodec;
 pub use config::ImuConfig;
+pub use dbc::{mapping::DbcMapping, DbcImuCodec};
 pub use proto::ImuRecord;
 pub use reassembly::{CanIds, DecodeStats, Decoded, Reassembler};

@@ -1,14 +1,20 @@
 //! `imu-can-driver`: reads the IMU from SocketCAN (or replays a candump log),
-//! decodes the ldv-nav IMU protocol and publishes `ImuSample`s over iceoryx2.
-//! The codec ([`imu_can::ImuCodec`]) inside the drivers' one shell
+//! decodes the ldv-nav IMU protocol, or any CAN IMU through its vendor's DBC
+//! and a mapping (`--dbc-map`, docs/protocols/dbc-imu.md), and publishes
+//! `ImuSample`s over iceoryx2. The codec ([`imu_can::ImuCodec`] or
+//! [`imu_can::DbcImuCodec`]) inside the drivers' one shell
 //! (`driver_common::Shell`).
 #![forbid(unsafe_code)]
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
-use driver_common::{load_config, ReplayArgs, Shell};
+use driver_common::{load_config, Codec, ReplayArgs, Shell};
+use iceoryx2::prelude::{ipc, Node};
+use imu_can::candump::RxFrame;
 use imu_can::source::{Live, Replay};
-use imu_can::{CanIds, ImuCodec, ImuConfig};
+use imu_can::{CanIds, DbcImuCodec, ImuCodec, ImuConfig};
 use ldvnav_ipc::{node, IpcSettings};
+use ldvnav_types::ImuSample;
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(name = "imu-can-driver", version, about = "ldv-nav IMU CAN driver")]
@@ -30,6 +36,10 @@ struct RunArgs {
     /// SocketCAN interface, e.g. can0.
     #[arg(long)]
     iface: Option<String>,
+    /// A vendor IMU: the TOML mapping of its DBC onto the IMU sample
+    /// (docs/protocols/dbc-imu.md), instead of the ldv-nav IMU protocol.
+    #[arg(long)]
+    dbc_map: Option<PathBuf>,
 }
 
 fn run(a: RunArgs) -> Result<()> {
@@ -37,21 +47,40 @@ fn run(a: RunArgs) -> Result<()> {
     cfg.iface = a.iface.or(cfg.iface);
     cfg.replay_speed = a.common.speed.unwrap_or(cfg.replay_speed);
     let node = node(&IpcSettings::from_env("imu-can-driver")?)?;
+    if let Some(map) = &a.dbc_map {
+        let codec = DbcImuCodec::open(map)?;
+        return serve(&node, codec, &a.common, &cfg);
+    }
     let ids = CanIds {
         classic_base: cfg.classic_base_id,
         fd: cfg.fd_id,
     };
-    let mut shell = Shell::open(&node, ImuCodec::new(ids, 1.0 / cfg.sample_rate_hz))?;
-    if let Some(path) = &a.common.replay {
-        let mut src = Replay::open(path, cfg.replay_speed, a.common.replay_origin_ns)
+    serve(
+        &node,
+        ImuCodec::new(ids, 1.0 / cfg.sample_rate_hz),
+        &a.common,
+        &cfg,
+    )
+}
+
+/// The shell around `codec`, on the replay or the interface.
+fn serve<C: Codec<Input = RxFrame, Sample = ImuSample>>(
+    node: &Node<ipc::Service>,
+    codec: C,
+    common: &ReplayArgs,
+    cfg: &ImuConfig,
+) -> Result<()> {
+    let mut shell = Shell::open(node, codec)?;
+    if let Some(path) = &common.replay {
+        let mut src = Replay::open(path, cfg.replay_speed, common.replay_origin_ns)
             .with_context(|| format!("opening {}", path.display()))?;
-        return Ok(shell.run(&node, &mut src)?);
+        return Ok(shell.run(node, &mut src)?);
     }
-    let Some(iface) = cfg.iface else {
+    let Some(iface) = &cfg.iface else {
         bail!("no source: give --iface IFACE (or iface in the config) or --replay FILE")
     };
-    match shell.open_live(&node, &iface, || Live::open(&iface))? {
-        Some(mut src) => Ok(shell.run(&node, &mut src)?),
+    match shell.open_live(node, iface, || Live::open(iface))? {
+        Some(mut src) => Ok(shell.run(node, &mut src)?),
         None => Ok(()), // signalled while waiting for the interface
     }
 }

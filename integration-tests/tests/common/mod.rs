@@ -87,6 +87,19 @@ fn start_inner(
     fsync_ms: u64,
     between: impl FnOnce(&mut System),
 ) -> DriveReplay {
+    start_replay(sys, d, speed, fsync_ms, between, |_| {})
+}
+
+/// [`start_services_then`] with the replay adjusted by `tweak` before the
+/// drivers start (another IMU log and its driver's arguments).
+pub fn start_replay(
+    sys: &mut System,
+    d: &Drive,
+    speed: f64,
+    fsync_ms: u64,
+    between: impl FnOnce(&mut System),
+    tweak: impl FnOnce(&mut DriveReplay),
+) -> DriveReplay {
     // Subscriber buffers for half a second of wall time at this pace, as
     // the demo's: a logger fsync must not cost samples (400 = 0.1 s at 20x).
     let buffer = ldvnav::replay::replay_buffer(speed, 200.0);
@@ -103,12 +116,13 @@ fn start_inner(
     sys.spawn::<&str>("deadreckond", "deadreckond", &[], true)
         .unwrap();
     between(sys);
-    let r = DriveReplay::new(
+    let mut r = DriveReplay::new(
         d.candump.clone(),
         d.capture.clone(),
         speed,
         Duration::from_millis(500),
     );
+    tweak(&mut r);
     r.spawn(sys).unwrap();
     r
 }

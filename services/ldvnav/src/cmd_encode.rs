@@ -1,7 +1,7 @@
 //! `ldvnav encode-imu` / `ldvnav encode-ldv`: simulator CSV files in the
 //! drivers' wire formats (`ldvnav::encode`), for replaying through them.
 use anyhow::Result;
-use ldvnav::encode::{imu_to_candump, ldv_to_capture, CandumpOptions};
+use ldvnav::encode::{imu_to_candump, imu_to_candump_dbc, ldv_to_capture, CandumpOptions};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -21,6 +21,10 @@ pub struct ImuArgs {
     /// Wall-clock time of t = 0 in the log, s.
     #[arg(long, default_value_t = 1_700_000_000)]
     t0_s: u64,
+    /// As the vendor IMU of this DBC mapping sends it (docs/protocols/dbc-imu.md)
+    /// instead of the ldv-nav IMU protocol.
+    #[arg(long, conflicts_with = "fd")]
+    dbc_map: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -42,7 +46,10 @@ pub fn imu(a: &ImuArgs) -> Result<()> {
         iface: a.iface.clone(),
         t0_s: a.t0_s,
     };
-    let n = imu_to_candump(&a.imu, &a.out, &o)?;
+    let n = match &a.dbc_map {
+        Some(m) => imu_to_candump_dbc(&a.imu, &a.out, m, &o)?,
+        None => imu_to_candump(&a.imu, &a.out, &o)?,
+    };
     println!("encoded {n} samples into {}", a.out.display());
     Ok(())
 }

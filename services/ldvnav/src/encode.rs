@@ -55,6 +55,50 @@ pub fn imu_to_candump(imu_csv: &Path, out: &Path, o: &CandumpOptions) -> Result<
     Ok(imu.len())
 }
 
+/// Write the IMU CSV `imu_csv` as a candump log `out` of the vendor IMU that
+/// the DBC mapping `map` describes (docs/protocols/dbc-imu.md), with the
+/// driver's own DBC codec; returns the samples written. Fails when a value
+/// does not fit its signal (a DBC too coarse for the drive).
+pub fn imu_to_candump_dbc(
+    imu_csv: &Path,
+    out: &Path,
+    map: &Path,
+    o: &CandumpOptions,
+) -> Result<usize> {
+    let codec = imu_can::DbcImuCodec::open(map)?;
+    let imu = nav_io::read_imu(imu_csv, nav_io::ImuFormat::Csv)?;
+    let f = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    for (k, s) in imu.iter().enumerate() {
+        let t_us = (s.t_s * 1e6).round() as u64;
+        let sample = ldvnav_types::ImuSample {
+            schema: ldvnav_types::SCHEMA_VERSION,
+            flags: ldvnav_types::imu_flags::VALID,
+            seq: k as u64,
+            t_ns: 0,
+            device_t_us: t_us,
+            device_counter: k as u32,
+            reserved: 0,
+            dt_s: 0.0,
+            d_theta_rad: [s.d_theta_b[0], s.d_theta_b[1], s.d_theta_b[2]],
+            d_v_mps: [s.d_v_b[0], s.d_v_b[1], s.d_v_b[2]],
+        };
+        let (frames, clamped) = codec.encode(&sample, k as u64, t_us);
+        if !clamped.is_empty() {
+            anyhow::bail!(
+                "sample {k} (t = {:.3} s): axes {clamped:?} do not fit their DBC signals",
+                s.t_s
+            );
+        }
+        for (i, (id, data)) in frames.iter().enumerate() {
+            let log_t = o.t0_s * 1_000_000 + t_us + 20 * i as u64;
+            imu_can::candump::write_line(&mut w, log_t, &o.iface, *id, data, false)?;
+        }
+    }
+    w.flush()?;
+    Ok(imu.len())
+}
+
 /// Write the LDV CSV `ldv_csv` as a serial capture `out` at `baud` (it sets
 /// when each frame is complete on the wire); returns the frames written.
 pub fn ldv_to_capture(ldv_csv: &Path, out: &Path, baud: u32) -> Result<usize> {

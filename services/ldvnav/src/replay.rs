@@ -23,6 +23,8 @@ pub struct DriveReplay {
     pub speed: f64,
     /// CLOCK_MONOTONIC ns at which the drive's t = 0 plays.
     pub origin_ns: u64,
+    /// Extra arguments of the IMU driver (e.g. `--dbc-map FILE`).
+    pub imu_args: Vec<String>,
 }
 
 impl DriveReplay {
@@ -34,6 +36,7 @@ impl DriveReplay {
             capture,
             speed,
             origin_ns: ldvnav_ipc::monotonic_ns() + lead.as_nanos() as u64,
+            imu_args: Vec::new(),
         }
     }
 
@@ -66,7 +69,9 @@ impl DriveReplay {
 
     /// Start (or restart) the IMU driver.
     pub fn spawn_imu(&self, sys: &mut System) -> Result<()> {
-        sys.spawn(IMU_DRIVER, IMU_DRIVER, &self.args(&self.candump), false)
+        let mut args = self.args(&self.candump);
+        args.extend(self.imu_args.iter().cloned());
+        sys.spawn(IMU_DRIVER, IMU_DRIVER, &args, false)
     }
 
     /// Start (or restart) the LDV driver.
