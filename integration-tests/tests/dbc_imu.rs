@@ -96,11 +96,11 @@ fn a_dbc_mapped_imu_runs_through_the_whole_system() {
         })
         .expect("a calibration message");
     let truth = common::truth(&d.rec);
-    for i in 0..8 {
-        let e = (cal.values[i] - truth[i]) / cal.sigma[i];
+    for (i, t) in truth.iter().enumerate() {
+        let e = (cal.values[i] - t) / cal.sigma[i];
         println!(
-            "param {i}: {:+.6} (true {:+.6}, {e:+.2} sigma)",
-            cal.values[i], truth[i]
+            "param {i}: {:+.6} (true {t:+.6}, {e:+.2} sigma)",
+            cal.values[i]
         );
         assert!(e.abs() < 3.0, "parameter {i} off by {e:.2} sigma");
     }
