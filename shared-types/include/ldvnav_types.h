@@ -37,6 +37,7 @@
 #define LDVNAV_LDV_VALID (1u << 0)
 #define LDVNAV_LDV_LOW_SIGNAL (1u << 1)
 #define LDVNAV_LDV_AFTER_GAP (1u << 2)
+#define LDVNAV_LDV_WHEEL_ODOMETER (1u << 3)
 
 #define LDVNAV_VELOCITY_VALID (1u << 0)
 #define LDVNAV_VELOCITY_CALIBRATED (1u << 1)
@@ -79,6 +80,7 @@
 
 #define LDVNAV_DRIVER_IMU_CAN 1u
 #define LDVNAV_DRIVER_LDV_SERIAL 2u
+#define LDVNAV_DRIVER_CAN_SPEED 3u
 
 typedef struct {
     uint32_t schema;

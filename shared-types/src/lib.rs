@@ -68,6 +68,11 @@ pub mod ldv_flags {
     pub const LOW_SIGNAL: u32 = 1 << 1;
     /// Samples were lost before this one (device counter jumped).
     pub const AFTER_GAP: u32 = 1 << 2;
+    /// The speed is a wheel odometer's (the car's wheel speeds from its
+    /// CAN), not an LDV's: fusiond takes it only when configured for one
+    /// (`[speed] sensor = "wheel_odometer"`) and then uses the odometer's
+    /// noise (docs/ldv-filter.md, "A wheel odometer instead of the LDV").
+    pub const WHEEL_ODOMETER: u32 = 1 << 3;
 }
 
 /// One IMU epoch: increments over the device's sample interval, b axes R-F-U.
@@ -126,6 +131,8 @@ pub mod driver_kind {
     pub const IMU_CAN: u32 = 1;
     /// The serial LDV driver.
     pub const LDV_SERIAL: u32 = 2;
+    /// The CAN wheel-speed driver (speed from the car's DBC).
+    pub const CAN_SPEED: u32 = 3;
 }
 
 /// Driver health, published at 1 Hz. Counters are totals since start.

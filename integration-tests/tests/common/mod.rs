@@ -129,7 +129,12 @@ pub fn start_replay(
 
 /// Wait for the drivers to finish, then stop the services cleanly.
 pub fn finish(sys: &mut System, timeout: Duration) {
-    for n in ["imu-can-driver", "ldv-serial-driver"] {
+    finish_drivers(sys, &["imu-can-driver", "ldv-serial-driver"], timeout)
+}
+
+/// [`finish`] for the drivers named.
+pub fn finish_drivers(sys: &mut System, drivers: &[&str], timeout: Duration) {
+    for &n in drivers {
         let st = sys.wait(n, timeout).unwrap();
         assert!(
             st.success(),

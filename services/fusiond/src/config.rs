@@ -6,6 +6,7 @@ use nav_core::ldv_filter::LdvFilterConfig;
 use nav_core::navigator::NavigatorConfig;
 use nav_core::preset::FilterModel;
 use nav_core::settings::NavSettings;
+use nav_core::settings::SpeedSensor;
 use nav_core::spec::SensorSpec;
 use nav_core::Geodetic;
 use serde::{Deserialize, Serialize};
@@ -198,6 +199,27 @@ pub struct FusionConfig {
     /// LDV timing.
     #[serde(default)]
     pub ldv: LdvSection,
+    /// What measures the speed.
+    #[serde(default)]
+    pub speed: SpeedSection,
+}
+
+/// What measures the forward speed (docs/services.md, `[speed]`).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpeedSection {
+    /// `ldv` (the default) or `wheel_odometer` (the car's wheel speeds,
+    /// `can-speed-driver`): readings of the other kind are rejected as
+    /// invalid, and the odometer gets its own noise (docs/ldv-filter.md (L.24)).
+    pub sensor: String,
+}
+
+impl Default for SpeedSection {
+    fn default() -> Self {
+        Self {
+            sensor: "ldv".into(),
+        }
+    }
 }
 
 fn d_static() -> f64 {
@@ -283,6 +305,7 @@ impl FusionConfig {
             calibration: Persistence::default(),
             imu: ImuSection::default(),
             ldv: LdvSection::default(),
+            speed: SpeedSection::default(),
         }
     }
 
@@ -381,7 +404,18 @@ impl FusionConfig {
             gate_nis: Some(f.gate_nis),
             min_speed_mps: Some(f.min_speed_mps),
             spec: self.sensor_spec(),
+            speed_sensor: self.speed_sensor()?,
         })
+    }
+}
+
+impl FusionConfig {
+    /// The `[speed] sensor` named in the file.
+    pub fn speed_sensor(&self) -> Result<SpeedSensor, FusionError> {
+        self.speed
+            .sensor
+            .parse()
+            .map_err(|e: String| bad("speed.sensor", e))
     }
 }
 

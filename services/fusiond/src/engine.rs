@@ -9,7 +9,7 @@ use crate::msgs;
 use crate::reorder::{MergeConfig, Merger, Released};
 use crate::timeguard::{Guarded, TimeGuard};
 use crate::FusionError;
-use ldvnav_types::{nav_flags, ImuSample, LdvSample};
+use ldvnav_types::{ldv_flags, nav_flags, ImuSample, LdvSample};
 use nav_core::calib::LdvModelKind;
 use nav_core::ldv_filter::LdvCounters;
 use nav_core::navigator::{Navigator, NavigatorConfig};
@@ -55,6 +55,9 @@ pub struct EngineCounters {
     pub align_restarts: u64,
     /// LDV readings that came before the first IMU sample.
     pub before_imu: u64,
+    /// Speed readings of the other kind than `[speed] sensor` (a wheel
+    /// odometer's when configured for an LDV, or the reverse), also in `invalid`.
+    pub wrong_speed_kind: u64,
 }
 
 /// The engine.
@@ -62,6 +65,8 @@ pub struct Fusion {
     cfg: FusionConfig,
     nav_cfg: NavigatorConfig,
     model: LdvModelKind,
+    /// `[speed] sensor` is a wheel odometer.
+    odometer: bool,
     nav: Option<Navigator>,
     det: StationaryDetector<100>,
     merger: Merger<ImuIn, LdvIn>,
@@ -117,6 +122,7 @@ impl Fusion {
         let ms = |x: f64| (x * 1000.0).round() as i64;
         Ok(Self {
             model: model_kind(&cfg.filter.model)?,
+            odometer: cfg.speed_sensor()? == nav_core::settings::SpeedSensor::WheelOdometer,
             nav_cfg,
             nav: None,
             det: StationaryDetector::new(StationaryConfig {
@@ -195,6 +201,17 @@ impl Fusion {
     /// Offer an LDV reading received at `now_ns`.
     pub fn push_ldv(&mut self, s: &LdvSample, now_ns: u64) {
         self.last_ldv_rx_ns = Some(now_ns);
+        if (s.flags & ldv_flags::WHEEL_ODOMETER != 0) != self.odometer {
+            if self.counters.wrong_speed_kind == 0 {
+                tracing::error!(
+                    wheel_odometer = self.odometer,
+                    "speed readings of the other sensor kind than [speed] sensor: rejected"
+                );
+            }
+            self.counters.wrong_speed_kind += 1;
+            self.counters.invalid += 1;
+            return;
+        }
         let ok = ldv_ok(s, self.nav_cfg.ldv.min_speed_mps);
         if !ok {
             self.counters.invalid += 1;

@@ -40,6 +40,10 @@ pub struct Args {
     /// Use the paper's small-angle misalignment I - [phi x] instead of the exact rotation.
     #[arg(long)]
     pub small_angle: bool,
+    /// What measured the speed: ldv, or wheel_odometer (the car's wheel
+    /// speeds: the odometer's noise and scale prior, docs/ldv-filter.md (L.24)).
+    #[arg(long, default_value = "ldv", value_parser = |s: &str| s.parse::<nav_core::settings::SpeedSensor>())]
+    pub speed_sensor: nav_core::settings::SpeedSensor,
     /// Lateral NHC noise, m/s (the floor of the measured noise with
     /// --model realistic; default: the model's, 0.012 or 0.02).
     #[arg(long)]
@@ -110,6 +114,7 @@ pub fn config(a: &Args) -> Result<NavigatorConfig> {
         nhc_sigma_lat_mps: a.nhc_sigma_lat,
         nhc_sigma_up_mps: a.nhc_sigma_up,
         spec: a.spec.spec(),
+        speed_sensor: a.speed_sensor,
         ..NavSettings::new(a.site.position(), a.site.static_s, a.model)
     };
     s.navigator()

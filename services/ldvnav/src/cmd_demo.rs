@@ -177,6 +177,7 @@ pub fn run(a: &Args) -> Result<()> {
                 nhc_sigma_lat: None,
                 nhc_sigma_up: None,
                 spec: Default::default(),
+                speed_sensor: Default::default(),
                 out: a.out.join(format!("offline-{}", model.name())),
             };
             crate::cmd_calibrate::run(&off)?;

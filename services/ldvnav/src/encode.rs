@@ -99,6 +99,49 @@ pub fn imu_to_candump_dbc(
     Ok(imu.len())
 }
 
+/// Write the LDV CSV `ldv_csv` as the car's wheel-speed frames of the
+/// mapping `map` (docs/protocols/can-speed.md) in a candump log `out`, at
+/// most `rate_hz`: with two signals (the rear wheels) the left and right
+/// wheel at `v -/+ r b / 2` for the yaw rate r of `imu_csv` and the track
+/// `track_m`, whose mean is the reading. Returns the readings written.
+pub fn speed_to_candump(
+    ldv_csv: &Path,
+    imu_csv: &Path,
+    out: &Path,
+    map: &Path,
+    rate_hz: f64,
+    track_m: f64,
+    o: &CandumpOptions,
+) -> Result<usize> {
+    let codec = can_speed::SpeedCodec::open(map)?;
+    let rows = nav_io::read_ldv_csv(ldv_csv)?;
+    let imu = nav_io::read_imu(imu_csv, nav_io::ImuFormat::Csv)?;
+    let f = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    let (mut n, mut next_t) = (0usize, f64::NEG_INFINITY);
+    for r in &rows {
+        if r.t_s < next_t {
+            continue;
+        }
+        next_t = r.t_s + 1.0 / rate_hz - 1e-6;
+        // Yaw rate at the reading, from the IMU's increments (up axis).
+        let k = imu
+            .partition_point(|s| s.t_s < r.t_s)
+            .min(imu.len().saturating_sub(1));
+        let yaw_rate = imu.get(k).map_or(0.0, |s| {
+            let dt = if k > 0 { s.t_s - imu[k - 1].t_s } else { 0.005 };
+            s.d_theta_b[2] / dt.max(1e-6)
+        });
+        let half = 0.5 * yaw_rate * track_m;
+        let (id, data) = codec.encode(&[r.speed_mps - half, r.speed_mps + half], n as u64, 8);
+        let t_us = o.t0_s * 1_000_000 + (r.t_s * 1e6).round() as u64;
+        imu_can::candump::write_line(&mut w, t_us, &o.iface, id, &data, false)?;
+        n += 1;
+    }
+    w.flush()?;
+    Ok(n)
+}
+
 /// Write the LDV CSV `ldv_csv` as a serial capture `out` at `baud` (it sets
 /// when each frame is complete on the wire); returns the frames written.
 pub fn ldv_to_capture(ldv_csv: &Path, out: &Path, baud: u32) -> Result<usize> {

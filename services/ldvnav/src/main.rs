@@ -38,6 +38,8 @@ enum Cmd {
     EncodeImu(cmd_encode::ImuArgs),
     /// Turn an LDV CSV into a serial capture of the LDV protocol.
     EncodeLdv(cmd_encode::LdvArgs),
+    /// Simulator LDV CSV -> the car's wheel-speed frames of a DBC mapping (candump log).
+    EncodeSpeed(cmd_encode::SpeedArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -49,5 +51,6 @@ fn main() -> anyhow::Result<()> {
         Cmd::Demo(a) => cmd_demo::run(&a),
         Cmd::EncodeImu(a) => cmd_encode::imu(&a),
         Cmd::EncodeLdv(a) => cmd_encode::ldv(&a),
+        Cmd::EncodeSpeed(a) => cmd_encode::speed(&a),
     }
 }

@@ -13,22 +13,24 @@ use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
 
 /// The process binaries of the system.
-pub const BINARIES: [&str; 6] = [
+pub const BINARIES: [&str; 7] = [
     "imu-can-driver",
     "ldv-serial-driver",
     "fusiond",
     "deadreckond",
     "loggerd",
     "ldvnav-foxglove",
+    "can-speed-driver",
 ];
 /// The package of each of [`BINARIES`].
-const PACKAGES: [&str; 6] = [
+const PACKAGES: [&str; 7] = [
     "imu-can",
     "ldv-serial",
     "fusiond",
     "deadreckond",
     "loggerd",
     "ldvnav-foxglove",
+    "can-speed",
 ];
 
 /// Where the binaries are.

@@ -25,7 +25,16 @@ pub struct DriveReplay {
     pub origin_ns: u64,
     /// Extra arguments of the IMU driver (e.g. `--dbc-map FILE`).
     pub imu_args: Vec<String>,
+    /// The speed driver: [`LDV_DRIVER`] (the serial LDV, replaying
+    /// `capture`), or [`SPEED_DRIVER`] (the car's wheel speeds, replaying
+    /// `capture` as a candump log); its process name is its binary's.
+    pub speed_driver: &'static str,
+    /// Extra arguments of the speed driver.
+    pub speed_args: Vec<String>,
 }
+
+/// The CAN wheel-speed driver (docs/protocols/can-speed.md).
+pub const SPEED_DRIVER: &str = "can-speed-driver";
 
 impl DriveReplay {
     /// A replay whose drive time 0 plays `lead` from now (time for both
@@ -37,6 +46,8 @@ impl DriveReplay {
             speed,
             origin_ns: ldvnav_ipc::monotonic_ns() + lead.as_nanos() as u64,
             imu_args: Vec::new(),
+            speed_driver: LDV_DRIVER,
+            speed_args: Vec::new(),
         }
     }
 
@@ -74,9 +85,14 @@ impl DriveReplay {
         sys.spawn(IMU_DRIVER, IMU_DRIVER, &args, false)
     }
 
-    /// Start (or restart) the LDV driver.
+    /// Start (or restart) the LDV driver (or the speed driver in its place).
     pub fn spawn_ldv(&self, sys: &mut System) -> Result<()> {
-        sys.spawn(LDV_DRIVER, LDV_DRIVER, &self.args(&self.capture), false)
+        let mut args = self.args(&self.capture);
+        if self.speed_driver != LDV_DRIVER {
+            args.remove(0); // the speed driver has no subcommand
+        }
+        args.extend(self.speed_args.iter().cloned());
+        sys.spawn(self.speed_driver, self.speed_driver, &args, false)
     }
 
     /// Start both drivers.

@@ -13,6 +13,39 @@ pub fn coarse_s_for(static_s: f64) -> f64 {
     (static_s / 15.0).clamp(1.0, 60.0)
 }
 
+/// What measures the forward speed (docs/ldv-filter.md, "A wheel odometer
+/// instead of the LDV"): the same measurement model, another noise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SpeedSensor {
+    /// A laser Doppler velocimeter (the paper's).
+    #[default]
+    Ldv,
+    /// The car's wheel speeds (the mean of the rear wheels, or its vehicle
+    /// speed signal): tyre radius 1-3 % off, slip, coarser and slower.
+    WheelOdometer,
+}
+
+/// Noise of a wheel odometer's speed, (L.24): 1 % of the speed (tyre
+/// deformation, slip, load) and 3 cm/s at least (resolution, wheel-speed
+/// sensor teeth), and its scale factor's prior sigma, 3 % (tyre wear,
+/// pressure, load: 1-3 % on passenger cars).
+pub const ODOMETER_SIGMA_FRAC: f64 = 0.01;
+/// See [`ODOMETER_SIGMA_FRAC`], m/s.
+pub const ODOMETER_SIGMA_FLOOR_MPS: f64 = 0.03;
+/// See [`ODOMETER_SIGMA_FRAC`].
+pub const ODOMETER_SCALE_SIGMA: f64 = 0.03;
+
+impl std::str::FromStr for SpeedSensor {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ldv" => Ok(Self::Ldv),
+            "wheel_odometer" => Ok(Self::WheelOdometer),
+            other => Err(format!("'{other}': ldv or wheel_odometer")),
+        }
+    }
+}
+
 /// The navigator's settings, in SI units and plain types.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NavSettings {
@@ -38,6 +71,8 @@ pub struct NavSettings {
     pub min_speed_mps: Option<f64>,
     /// The sensors' data sheet.
     pub spec: SensorSpec,
+    /// What measures the forward speed.
+    pub speed_sensor: SpeedSensor,
 }
 
 impl NavSettings {
@@ -55,6 +90,7 @@ impl NavSettings {
             gate_nis: None,
             min_speed_mps: None,
             spec: SensorSpec::default(),
+            speed_sensor: SpeedSensor::Ldv,
         }
     }
 
@@ -83,6 +119,13 @@ impl NavSettings {
             ldv.min_speed_mps = v;
         }
         self.spec.apply(&mut ldv)?;
+        if self.speed_sensor == SpeedSensor::WheelOdometer {
+            // (L.24): the odometer's noise and scale prior; the row noise
+            // of (L.10) then measures what this car's wheels give.
+            ldv.ldv_sigma_frac = ODOMETER_SIGMA_FRAC;
+            ldv.ldv_sigma_floor_mps = ODOMETER_SIGMA_FLOOR_MPS;
+            ldv.prior_sigma.dk = ldv.prior_sigma.dk.max(ODOMETER_SCALE_SIGMA);
+        }
         Ok(NavigatorConfig { ins, ldv })
     }
 }

@@ -8,13 +8,14 @@
 //! whose multiplexor has its value), extended identifiers, Intel and
 //! Motorola order, signed signals, factor and offset.
 mod encode;
+mod lookup;
 pub mod mapping;
 pub mod signal;
 
 pub use encode::Frame;
+pub use lookup::{find_msg, find_signal, multiplexor_of, parse_dbc, read_dbc_text};
 
 use crate::candump::{FrameKind, RxFrame};
-use can_dbc::{Dbc, Message, MultiplexIndicator};
 use driver_common::{BadField, Codec, Counts, DeviceClock, Rx};
 use ldvnav_ipc::IpcError;
 use ldvnav_types::{driver_kind, imu_flags, ImuSample, SCHEMA_VERSION};
@@ -57,66 +58,21 @@ pub struct DbcImuCodec {
     error_frames: u64,
 }
 
-fn find_msg<'a>(dbc: &'a Dbc, name: &str, field: &'static str) -> Result<&'a Message, BadField> {
-    dbc.messages
-        .iter()
-        .find(|m| m.name == name)
-        .ok_or_else(|| BadField {
-            field,
-            reason: format!("no message '{name}' in the DBC"),
-        })
-}
-
 impl DbcImuCodec {
     /// The codec of `map` over the DBC text `dbc_text`, or the field of the
     /// mapping that does not fit the DBC.
     pub fn new(map: &DbcMapping, dbc_text: &str) -> Result<Self, BadField> {
-        let dbc = Dbc::try_from(dbc_text).map_err(|e| BadField {
-            field: "dbc",
-            reason: format!("not a DBC: {e:?}"),
-        })?;
+        let dbc = parse_dbc(dbc_text)?;
         let mut msgs: Vec<Msg> = Vec::new();
         let mut bind = |field: &'static str, msg: &str, sig: &str, scale: f64| {
-            let m = find_msg(&dbc, msg, field)?;
-            let s = m
-                .signals
-                .iter()
-                .find(|s| s.name == sig)
-                .ok_or_else(|| BadField {
-                    field,
-                    reason: format!(
-                        "no signal '{sig}' in message {msg} (it has: {})",
-                        m.signals
-                            .iter()
-                            .map(|s| s.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                })?;
-            let codec = SignalCodec::from_dbc(s).map_err(|r| BadField {
-                field,
-                reason: format!("signal {sig}: {r}"),
-            })?;
-            if codec.bytes_needed() > m.size as usize {
-                return Err(BadField {
-                    field,
-                    reason: format!("signal {sig} does not fit message {msg}'s {} bytes", m.size),
-                });
-            }
+            let (m, s, codec) = find_signal(&dbc, msg, sig, field)?;
             let i = match msgs.iter().position(|x| x.name == m.name) {
                 Some(i) => i,
                 None => {
-                    let multiplexor = match m
-                        .signals
-                        .iter()
-                        .find(|s| s.multiplexer_indicator == MultiplexIndicator::Multiplexor)
-                    {
-                        Some(x) => Some(SignalCodec::from_dbc(x).map_err(|r| BadField {
-                            field,
-                            reason: format!("multiplexor of {msg}: {r}"),
-                        })?),
-                        None => None,
-                    };
+                    let multiplexor = multiplexor_of(m).transpose().map_err(|r| BadField {
+                        field,
+                        reason: format!("multiplexor of {msg}: {r}"),
+                    })?;
                     msgs.push(Msg {
                         id: m.id.raw() & 0x1FFF_FFFF,
                         name: m.name.clone(),
@@ -249,12 +205,8 @@ impl DbcImuCodec {
             path: path.display().to_string(),
             reason,
         };
-        // DBC files are often Windows-1252: take their bytes as Latin-1 text
-        // when they are not UTF-8 (names are ASCII; comments may not be).
-        let bytes = std::fs::read(&dbc_path)
+        let text = read_dbc_text(&dbc_path)
             .map_err(|e| bad(format!("dbc: cannot read {}: {e}", dbc_path.display())))?;
-        let text = String::from_utf8(bytes)
-            .unwrap_or_else(|e| e.into_bytes().iter().map(|&b| char::from(b)).collect());
         Self::new(&map, &text).map_err(|f| bad(format!("{}: {}", f.field, f.reason)))
     }
 
@@ -367,10 +319,12 @@ impl Codec for DbcImuCodec {
             flags,
             seq: 0,
             t_ns: rx.ns(),
-            // A 32-bit µs clock, unwrapped as the native protocol's (docs/protocols/dbc-imu.md).
+            // A 32-bit µs clock, unwrapped as the native protocol's; without
+            // one the frame's own time (its reception, or the log's), the
+            // clock every device on the bus shares (docs/protocols/dbc-imu.md).
             device_t_us: time_us
                 .map(|t| self.clock.unwrap((t as u64 & 0xFFFF_FFFF) as u32))
-                .unwrap_or(0),
+                .unwrap_or(f.t_us),
             device_counter,
             reserved: 0,
             dt_s: self.dt_s,
