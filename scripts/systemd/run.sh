@@ -15,7 +15,7 @@ bin=${1:-$repo/target/ci}
 cache=${LDVNAV_SD_CACHE:-$repo/target/systemd-cache}
 speed=${LDVNAV_SD_SPEED:-8}
 [ -f "$cache/root.tar" ] || { echo "systemd root missing: run scripts/systemd/prepare.sh" >&2; exit 1; }
-for b in imu-can-driver ldv-serial-driver fusiond deadreckond loggerd ldvnav-foxglove ldvnav-log-export ldvnav examples/monitor; do
+for b in imu-can-driver ldv-serial-driver can-speed-driver fusiond deadreckond loggerd ldvnav-foxglove ldvnav-log-export ldvnav examples/monitor; do
   [ -x "$bin/$b" ] || { echo "missing $bin/$b" >&2; exit 1; }
 done
 work=$(mktemp -d /tmp/ldvnav-systemd.XXXXXX)
@@ -54,7 +54,7 @@ install -d -m 0755 "$R/var/lib/ldvnav-replay"
 chmod 0644 "$R"/var/lib/ldvnav-replay/*
 
 # --- install as docs/install.md says (its paths, inside the container's root)
-install -m 0755 "$bin"/{imu-can-driver,ldv-serial-driver,fusiond,deadreckond,loggerd,ldvnav-foxglove,ldvnav-log-export} "$R/usr/local/bin/"
+install -m 0755 "$bin"/{imu-can-driver,ldv-serial-driver,can-speed-driver,fusiond,deadreckond,loggerd,ldvnav-foxglove,ldvnav-log-export} "$R/usr/local/bin/"
 install -m 0644 "$repo"/deploy/systemd/*.service "$repo/deploy/systemd/ldvnav.target" "$R/etc/systemd/system/"
 install -D -m 0644 "$repo/deploy/systemd/ldvnav-sysusers.conf" "$R/etc/sysusers.d/ldvnav.conf"
 install -D -m 0644 "$repo/deploy/systemd/ldvnav-tmpfiles.conf" "$R/etc/tmpfiles.d/ldvnav.conf"

@@ -43,6 +43,7 @@ fn bad_values_name_their_field() {
         ("[ldv]\nlatency_ms = 500.0\n", "ldv.latency_ms"),
         ("[imu]\naccel_scale_ppm = 50000.0\n", "imu.accel_scale_ppm"),
         ("[ldv]\nwindow_ms = nan\n", "ldv.window_ms"),
+        ("[speed]\nsensor = \"wheels\"\n", "speed.sensor"),
     ] {
         let e = err(&format!("{SITE}{extra}"));
         assert!(e.contains(field), "{extra:?}: {e}");
