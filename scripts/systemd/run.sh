@@ -218,7 +218,7 @@ c grep -Eq '^CapEff:\s+0+$' "/proc/$fpid/status" || fail "ldvnav-foxglove has ca
 handshake() {
   c timeout 5 bash -c 'exec 3<>/dev/tcp/127.0.0.1/8765 || exit 1
     printf "GET / HTTP/1.1\r\nHost: localhost\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n" >&3
-    head -c 2000 <&3' 2>/dev/null || true
+    head -c 2000 <&3 | tr -d "\\000"' 2>/dev/null || true
 }
 for _ in $(seq 50); do hs=$(handshake); [[ $hs == *"101 Switching Protocols"* ]] && break; sleep 0.1; done
 [[ $hs == *"101 Switching Protocols"* ]] || fail "the bridge did not upgrade a WebSocket on 127.0.0.1:8765: ${hs:0:200}"
