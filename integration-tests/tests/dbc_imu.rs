@@ -72,29 +72,13 @@ fn a_dbc_mapped_imu_runs_through_the_whole_system() {
         imu.len()
     );
     assert!(worst <= 1.0 + 1e-6, "{worst} half-LSBs");
-    let status = log
-        .records
-        .iter()
-        .rev()
-        .find_map(|r| match r {
-            Record::FusionStatus(s) => Some(*s),
-            _ => None,
-        })
-        .unwrap();
+    let status = common::last_status(&log);
     assert_eq!(
         (status.invalid, status.duplicates, status.imu_lost),
         (0, 0, 0),
         "{status:?}"
     );
-    let cal = log
-        .records
-        .iter()
-        .rev()
-        .find_map(|r| match r {
-            Record::Calibration(c) => Some(*c),
-            _ => None,
-        })
-        .expect("a calibration message");
+    let cal = common::last_calibration(&log);
     let truth = common::truth(&d.rec);
     for (i, t) in truth.iter().enumerate() {
         let e = (cal.values[i] - t) / cal.sigma[i];

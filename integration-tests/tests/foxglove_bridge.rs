@@ -15,25 +15,8 @@ use ldvnav::report::read_logs;
 use ldvnav_log::Record;
 use ldvnav_types::{nav_flags, NavStateMsg};
 use nav_sim::drives;
-use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn python() -> Option<PathBuf> {
-    let p = std::env::var_os("LDVNAV_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../target/pyvenv/bin/python"
-            ))
-        });
-    let ok = Command::new(&p)
-        .args(["-c", "import websockets"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    ok.then_some(p)
-}
 
 /// A port free now (the bridge binds it with SO_REUSEADDR, so a restart
 /// gets it back at once).
@@ -65,7 +48,7 @@ fn wait_serving(sys: &ldvnav::pipeline::System, name: &str) -> String {
 
 #[test]
 fn a_websocket_client_sees_fusiond_positions_and_a_bridge_restart_costs_nothing() {
-    let Some(py) = python() else {
+    let Some(py) = common::python_with("websockets") else {
         println!("!! SKIPPED Foxglove bridge test: no Python with websockets (scripts/test.sh makes target/pyvenv)");
         return;
     };

@@ -15,25 +15,9 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-fn python() -> Option<PathBuf> {
-    let p = std::env::var_os("LDVNAV_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../target/pyvenv/bin/python"
-            ))
-        });
-    let ok = Command::new(&p)
-        .args(["-c", "import iceoryx2"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    ok.then_some(p)
-}
-
 #[test]
 fn python_client_receives_what_fusiond_publishes() {
-    let Some(py) = python() else {
+    let Some(py) = common::python_with("iceoryx2") else {
         println!("!! SKIPPED Python client test: no Python with iceoryx2 (scripts/test.sh makes target/pyvenv)");
         return;
     };

@@ -30,13 +30,13 @@ fn mode(p: &Path) -> u32 {
 #[test]
 fn units_run_unprivileged() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../deploy/systemd");
-    let mut n = 0;
+    let mut units = Vec::new();
     for e in std::fs::read_dir(&dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_none_or(|x| x != "service") {
             continue;
         }
-        n += 1;
+        units.push(p.file_stem().unwrap().to_string_lossy().into_owned());
         let text = std::fs::read_to_string(&p).unwrap();
         let keys: Vec<(&str, &str)> = text
             .lines()
@@ -66,7 +66,20 @@ fn units_run_unprivileged() {
         // iceoryx2's world-writable global segment stays in a private /dev/shm.
         assert_eq!(get("BindPaths"), Some("/run/ldvnav-shm:/dev/shm"), "{name}");
     }
-    assert_eq!(n, 5, "five services");
+    units.sort();
+    assert_eq!(
+        units,
+        [
+            "ldvnav-can-speed",
+            "ldvnav-deadreckond",
+            "ldvnav-foxglove",
+            "ldvnav-fusiond",
+            "ldvnav-imu-can",
+            "ldvnav-ldv-serial",
+            "ldvnav-loggerd"
+        ],
+        "every service checked"
+    );
 }
 
 #[test]

@@ -82,26 +82,10 @@ fn wheel_speeds_and_an_imu_from_one_bus_calibrate_the_odometer() {
     assert!(speed
         .iter()
         .all(|s| s.flags & ldv_flags::WHEEL_ODOMETER != 0));
-    let status = log
-        .records
-        .iter()
-        .rev()
-        .find_map(|r| match r {
-            Record::FusionStatus(s) => Some(*s),
-            _ => None,
-        })
-        .unwrap();
+    let status = common::last_status(&log);
     assert_eq!((status.invalid, status.ldv_lost), (0, 0), "{status:?}");
     assert!(status.late <= 20, "{status:?}");
-    let cal = log
-        .records
-        .iter()
-        .rev()
-        .find_map(|r| match r {
-            Record::Calibration(c) => Some(*c),
-            _ => None,
-        })
-        .expect("a calibration message");
+    let cal = common::last_calibration(&log);
     println!(
         "{} readings at 50 Hz, {} updates, {} gated",
         n, cal.updates, cal.rejected
@@ -124,15 +108,7 @@ fn wheel_speeds_and_an_imu_from_one_bus_calibrate_the_odometer() {
 #[test]
 fn an_ldv_configured_fusiond_rejects_odometer_readings() {
     let (log, _, n) = run("ldv", "wl");
-    let status = log
-        .records
-        .iter()
-        .rev()
-        .find_map(|r| match r {
-            Record::FusionStatus(s) => Some(*s),
-            _ => None,
-        })
-        .unwrap();
+    let status = common::last_status(&log);
     // Every reading fusiond received (its last 1 Hz status comes a little
     // before the drive's end) was rejected.
     assert_eq!(status.invalid, status.ldv_received, "{status:?}");

@@ -12,6 +12,7 @@
 #![forbid(unsafe_code)]
 use driver_common::{BadField, Checked, Codec, Counts, DriverError, Rx};
 use imu_can::candump::{FrameKind, RxFrame};
+use imu_can::dbc::counter::{CounterStep, RollingCounter};
 use imu_can::dbc::mapping::SignalRef;
 use imu_can::dbc::signal::{mux_value, SignalCodec};
 use imu_can::dbc::{find_msg, find_signal, multiplexor_of, parse_dbc, read_dbc_text, Frame};
@@ -85,7 +86,7 @@ pub struct SpeedCodec {
     counter: Option<Bound>,
     complete_id: u32,
     factor: f64,
-    last_counter: Option<u64>,
+    last_counter: RollingCounter,
     c: Counts,
     foreign: u64,
 }
@@ -145,7 +146,7 @@ impl SpeedCodec {
             counter,
             complete_id,
             factor: unit_factor(&map.unit).unwrap_or(f64::NAN),
-            last_counter: None,
+            last_counter: RollingCounter::default(),
             c: Counts::default(),
             foreign: 0,
         })
@@ -254,19 +255,17 @@ impl Codec for SpeedCodec {
         let mut flags = ldv_flags::VALID | ldv_flags::WHEEL_ODOMETER;
         let mut device_counter = 0;
         if let Some((n, bits)) = counter {
-            let modulo = if bits >= 64 { u64::MAX } else { 1u64 << bits };
-            if let Some(last) = self.last_counter {
-                let step = n.wrapping_sub(last) % modulo.max(1);
-                if step == 0 {
+            match self.last_counter.step(n, bits) {
+                CounterStep::Duplicate => {
                     self.c.duplicates += 1;
                     return Ok(());
                 }
-                if step > 1 {
-                    self.c.counter_gaps += step - 1;
+                CounterStep::Gap(k) => {
+                    self.c.counter_gaps += k;
                     flags |= ldv_flags::AFTER_GAP;
                 }
+                CounterStep::Next => {}
             }
-            self.last_counter = Some(n);
             device_counter = n as u32;
         }
         emit(LdvSample {

@@ -157,3 +157,45 @@ pub fn finish_drivers(sys: &mut System, drivers: &[&str], timeout: Duration) {
 pub fn truth(rec: &Recording) -> [f64; 8] {
     rec.config.true_calibration()
 }
+
+/// The last fusiond status of a log.
+pub fn last_status(log: &ldvnav::report::Logs) -> ldvnav_types::FusionStatus {
+    log.records
+        .iter()
+        .rev()
+        .find_map(|r| match r {
+            ldvnav_log::Record::FusionStatus(s) => Some(*s),
+            _ => None,
+        })
+        .expect("a fusiond status in the log")
+}
+
+/// The last calibration message of a log.
+pub fn last_calibration(log: &ldvnav::report::Logs) -> ldvnav_types::CalibrationMsg {
+    log.records
+        .iter()
+        .rev()
+        .find_map(|r| match r {
+            ldvnav_log::Record::Calibration(c) => Some(*c),
+            _ => None,
+        })
+        .expect("a calibration message in the log")
+}
+
+/// A Python that imports `module`: `LDVNAV_PYTHON`, else `target/pyvenv`
+/// (made by `scripts/test.sh`); None without one (the caller says SKIPPED).
+pub fn python_with(module: &str) -> Option<PathBuf> {
+    let p = std::env::var_os("LDVNAV_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../target/pyvenv/bin/python"
+            ))
+        });
+    let ok = std::process::Command::new(&p)
+        .args(["-c", &format!("import {module}")])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    ok.then_some(p)
+}

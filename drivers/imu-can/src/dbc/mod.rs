@@ -7,6 +7,7 @@
 //! fresh since the last one. Multiplexed messages (an axis only in frames
 //! whose multiplexor has its value), extended identifiers, Intel and
 //! Motorola order, signed signals, factor and offset.
+pub mod counter;
 mod encode;
 mod lookup;
 pub mod mapping;
@@ -52,7 +53,7 @@ pub struct DbcImuCodec {
     dt_s: f64,
     rate: [bool; 2],
     clock: DeviceClock,
-    last_counter: Option<u64>,
+    last_counter: counter::RollingCounter,
     c: Counts,
     foreign: u64,
     error_frames: u64,
@@ -186,7 +187,7 @@ impl DbcImuCodec {
             dt_s: 1.0 / map.sample_rate_hz,
             rate: [g.quantity == Quantity::Rate, a.quantity == Quantity::Rate],
             clock: DeviceClock::default(),
-            last_counter: None,
+            last_counter: Default::default(),
             c: Counts::default(),
             foreign: 0,
             error_frames: 0,
@@ -295,19 +296,17 @@ impl Codec for DbcImuCodec {
         let mut device_counter = 0;
         if let Some((v, bits)) = counter {
             let n = v as u64;
-            let modulo = if bits >= 64 { u64::MAX } else { 1u64 << bits };
-            if let Some(last) = self.last_counter {
-                let step = n.wrapping_sub(last) % modulo.max(1);
-                if step == 0 {
+            match self.last_counter.step(n, bits as u16) {
+                counter::CounterStep::Duplicate => {
                     self.c.duplicates += 1;
                     return Ok(());
                 }
-                if step > 1 {
-                    self.c.counter_gaps += step - 1;
+                counter::CounterStep::Gap(k) => {
+                    self.c.counter_gaps += k;
                     flags |= imu_flags::AFTER_GAP;
                 }
+                counter::CounterStep::Next => {}
             }
-            self.last_counter = Some(n);
             device_counter = n as u32;
         }
         let (kg, ka) = (
