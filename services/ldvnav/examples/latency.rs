@@ -121,6 +121,29 @@ fn main() -> anyhow::Result<()> {
         (&g[3], &vel),
         (&g[4], &rel),
     ];
+    // LDVNAV_LATENCY_BRIDGE=1: the Foxglove bridge runs too, with a viewer
+    // subscribed (the Python watcher, if target/pyvenv has websockets):
+    // what it adds to the publishers' paths is this table against one without.
+    let mut viewer = None;
+    if std::env::var("LDVNAV_LATENCY_BRIDGE").as_deref() == Ok("1") {
+        sys.spawn("bridge", "ldvnav-foxglove", &["--port", "0"], true)?;
+        std::thread::sleep(Duration::from_millis(300));
+        let url = sys
+            .stdout("bridge")
+            .lines()
+            .find_map(|l| l.strip_prefix("ldvnav-foxglove: serving ").map(str::to_string))
+            .unwrap_or_default();
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+        viewer = std::process::Command::new(format!("{root}/target/pyvenv/bin/python"))
+            .arg(format!("{root}/clients/python/examples/foxglove_watch.py"))
+            .arg(&url)
+            .args(["--topics", "/fusiond/location,/tf,/fusiond/calibration,/fusiond/velocity"])
+            .args(["--out", "/dev/null", "--seconds", &format!("{}", secs + 30.0)])
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .ok();
+        println!("with the Foxglove bridge at {url} and {} viewer", if viewer.is_some() { "a" } else { "no" });
+    }
     DriveReplay::new(cd, cap, 1.0, Duration::from_millis(500)).spawn(&mut sys)?;
     println!(
         "replaying {:.0} s at 1x ({} IMU, {} LDV samples) ...",
@@ -153,6 +176,15 @@ fn main() -> anyhow::Result<()> {
         }
     }
     sys.stop("fusiond", Duration::from_secs(10))?;
+    if viewer.is_some() || sys.pid("bridge").is_some() {
+        println!("bridge CPU over the run: {:.2} s", sys.cpu_s("bridge").unwrap_or(f64::NAN));
+        sys.stop("bridge", Duration::from_secs(10))?;
+        println!("{}", sys.stdout("bridge").lines().last().unwrap_or_default());
+    }
+    if let Some(mut v) = viewer {
+        let _ = v.kill();
+        let _ = v.wait();
+    }
     let _ = nix::sys::signal::kill(
         nix::unistd::Pid::from_raw(relay_proc.id() as i32),
         nix::sys::signal::Signal::SIGTERM,
