@@ -131,18 +131,32 @@ fn main() -> anyhow::Result<()> {
         let url = sys
             .stdout("bridge")
             .lines()
-            .find_map(|l| l.strip_prefix("ldvnav-foxglove: serving ").map(str::to_string))
+            .find_map(|l| {
+                l.strip_prefix("ldvnav-foxglove: serving ")
+                    .map(str::to_string)
+            })
             .unwrap_or_default();
         let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
         viewer = std::process::Command::new(format!("{root}/target/pyvenv/bin/python"))
             .arg(format!("{root}/clients/python/examples/foxglove_watch.py"))
             .arg(&url)
-            .args(["--topics", "/fusiond/location,/tf,/fusiond/calibration,/fusiond/velocity"])
-            .args(["--out", "/dev/null", "--seconds", &format!("{}", secs + 30.0)])
+            .args([
+                "--topics",
+                "/fusiond/location,/tf,/fusiond/calibration,/fusiond/velocity",
+            ])
+            .args([
+                "--out",
+                "/dev/null",
+                "--seconds",
+                &format!("{}", secs + 30.0),
+            ])
             .stdout(std::process::Stdio::null())
             .spawn()
             .ok();
-        println!("with the Foxglove bridge at {url} and {} viewer", if viewer.is_some() { "a" } else { "no" });
+        println!(
+            "with the Foxglove bridge at {url} and {} viewer",
+            if viewer.is_some() { "a" } else { "no" }
+        );
     }
     DriveReplay::new(cd, cap, 1.0, Duration::from_millis(500)).spawn(&mut sys)?;
     println!(
@@ -177,9 +191,15 @@ fn main() -> anyhow::Result<()> {
     }
     sys.stop("fusiond", Duration::from_secs(10))?;
     if viewer.is_some() || sys.pid("bridge").is_some() {
-        println!("bridge CPU over the run: {:.2} s", sys.cpu_s("bridge").unwrap_or(f64::NAN));
+        println!(
+            "bridge CPU over the run: {:.2} s",
+            sys.cpu_s("bridge").unwrap_or(f64::NAN)
+        );
         sys.stop("bridge", Duration::from_secs(10))?;
-        println!("{}", sys.stdout("bridge").lines().last().unwrap_or_default());
+        println!(
+            "{}",
+            sys.stdout("bridge").lines().last().unwrap_or_default()
+        );
     }
     if let Some(mut v) = viewer {
         let _ = v.kill();

@@ -65,10 +65,16 @@ impl Bins {
                 stale.join(", ")
             );
         }
-        // target/<profile>/ldvnav or target/<profile>/deps/test-binary.
+        // target/<profile>/ldvnav, target/<profile>/deps/test-binary or
+        // target/<profile>/examples/bench.
         let profile_dir = dirs
             .iter()
-            .find(|d| d.file_name() != Some(OsStr::new("deps")))
+            .find(|d| {
+                !matches!(
+                    d.file_name().and_then(|n| n.to_str()),
+                    Some("deps" | "examples")
+                )
+            })
             .context("no target directory")?
             .clone();
         let profile = profile_dir
