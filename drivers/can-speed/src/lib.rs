@@ -94,6 +94,7 @@ pub struct SpeedCodec {
 impl SpeedCodec {
     /// The codec of `map` over the DBC text, or the mapping's field that does not fit.
     pub fn new(map: &SpeedMapping, dbc_text: &str) -> Result<Self, BadField> {
+        map.check()?;
         let dbc = parse_dbc(dbc_text)?;
         let bind = |field, r: &SignalRef| -> Result<Bound, BadField> {
             let (m, s, codec) = find_signal(&dbc, &r.message, &r.signal, field)?;

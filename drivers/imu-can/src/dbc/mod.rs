@@ -63,6 +63,7 @@ impl DbcImuCodec {
     /// The codec of `map` over the DBC text `dbc_text`, or the field of the
     /// mapping that does not fit the DBC.
     pub fn new(map: &DbcMapping, dbc_text: &str) -> Result<Self, BadField> {
+        driver_common::Checked::check(map)?;
         let dbc = parse_dbc(dbc_text)?;
         let mut msgs: Vec<Msg> = Vec::new();
         let mut bind = |field: &'static str, msg: &str, sig: &str, scale: f64| {
