@@ -11,7 +11,7 @@
 //! `imu_can::dbc`'s.
 #![forbid(unsafe_code)]
 use driver_common::{BadField, Checked, Codec, Counts, DriverError, Rx};
-use imu_can::candump::{FrameKind, RxFrame};
+use imu_can::candump::RxFrame;
 use imu_can::dbc::counter::{CounterStep, RollingCounter};
 use imu_can::dbc::mapping::SignalRef;
 use imu_can::dbc::signal::{mux_value, SignalCodec};
@@ -209,16 +209,9 @@ impl Codec for SpeedCodec {
         emit: &mut dyn FnMut(LdvSample) -> Result<(), IpcError>,
     ) -> Result<(), IpcError> {
         self.c.received += 1;
-        match f.kind {
-            FrameKind::Error => {
-                self.c.link_errors += 1;
-                tracing::warn!(id = f.id, "CAN error frame");
-                return Ok(());
-            }
-            FrameKind::Remote => return Ok(()),
-            FrameKind::Data | FrameKind::Fd => {}
-        }
-        let data = f.bytes();
+        let Some(data) = f.payload(&mut self.c.link_errors) else {
+            return Ok(());
+        };
         let mine = self
             .signals
             .iter()

@@ -86,6 +86,21 @@ impl RxFrame {
     pub fn bytes(&self) -> &[u8] {
         &self.data[..usize::from(self.len)]
     }
+
+    /// What a codec decodes of this frame: the data of a data frame
+    /// (classic or FD); None for a remote frame, and for an error frame,
+    /// which is counted in `error_frames` (the status's link errors) and logged.
+    pub fn payload(&self, error_frames: &mut u64) -> Option<&[u8]> {
+        match self.kind {
+            FrameKind::Error => {
+                *error_frames += 1;
+                tracing::warn!(id = self.id, "CAN error frame");
+                None
+            }
+            FrameKind::Remote => None,
+            FrameKind::Data | FrameKind::Fd => Some(self.bytes()),
+        }
+    }
 }
 
 /// Write one log line.

@@ -2,7 +2,7 @@
 //! in, `ImuSample`s out. Reassembly and decoding are [`Reassembler`]'s; this
 //! adds the sample's flags, the unwrapped device clock, the reception time
 //! and the counters of the driver's status.
-use crate::candump::{FrameKind, RxFrame};
+use crate::candump::RxFrame;
 use crate::proto::status;
 use crate::{CanIds, Reassembler};
 use driver_common::{Codec, Counts, DeviceClock, Rx};
@@ -46,16 +46,10 @@ impl Codec for ImuCodec {
         rx: Rx,
         emit: &mut dyn FnMut(ImuSample) -> Result<(), IpcError>,
     ) -> Result<(), IpcError> {
-        match f.kind {
-            FrameKind::Error => {
-                self.error_frames += 1;
-                tracing::warn!(id = f.id, "CAN error frame");
-                return Ok(());
-            }
-            FrameKind::Remote => return Ok(()),
-            FrameKind::Data | FrameKind::Fd => {}
-        }
-        let Some(d) = self.reasm.push(f.id, f.bytes()) else {
+        let Some(data) = f.payload(&mut self.error_frames) else {
+            return Ok(());
+        };
+        let Some(d) = self.reasm.push(f.id, data) else {
             return Ok(());
         };
         let mut flags = imu_flags::VALID;

@@ -16,7 +16,7 @@ pub mod signal;
 pub use encode::Frame;
 pub use lookup::{find_msg, find_signal, multiplexor_of, parse_dbc, read_dbc_text};
 
-use crate::candump::{FrameKind, RxFrame};
+use crate::candump::RxFrame;
 use driver_common::{BadField, Codec, Counts, DeviceClock, Rx};
 use ldvnav_ipc::IpcError;
 use ldvnav_types::{driver_kind, imu_flags, ImuSample, SCHEMA_VERSION};
@@ -238,20 +238,13 @@ impl Codec for DbcImuCodec {
         emit: &mut dyn FnMut(ImuSample) -> Result<(), IpcError>,
     ) -> Result<(), IpcError> {
         self.c.received += 1;
-        match f.kind {
-            FrameKind::Error => {
-                self.error_frames += 1;
-                tracing::warn!(id = f.id, "CAN error frame");
-                return Ok(());
-            }
-            FrameKind::Remote => return Ok(()),
-            FrameKind::Data | FrameKind::Fd => {}
-        }
+        let Some(data) = f.payload(&mut self.error_frames) else {
+            return Ok(());
+        };
         let Some(mi) = self.msgs.iter().position(|m| m.id == f.id) else {
             self.foreign += 1;
             return Ok(());
         };
-        let data = f.bytes();
         if data.len() < self.msgs[mi].needed {
             self.c.malformed += 1;
             return Ok(());
