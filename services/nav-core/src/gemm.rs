@@ -23,7 +23,7 @@ pub fn gemm_acc(
     c: &mut [f64],
     ldc: usize,
 ) {
-    kernel::<false, false>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
+    blocked::<false>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
 }
 
 /// [`gemm_acc`] for a sparse `B`: a zero `B[(p, j)]` adds nothing, so its
@@ -67,7 +67,105 @@ pub fn gemm_into(
     ldc: usize,
 ) {
     debug_assert!(k >= 1);
-    kernel::<true, false>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
+    blocked::<true>(m, k, n, alpha, a, lda, b, b_rs, b_cs, c, ldc);
+}
+
+/// Rows of a register block of [`blocked`].
+const RB: usize = 8;
+/// Columns of a register block of [`blocked`].
+const CB: usize = 3;
+
+/// [`kernel`] in register blocks of `RB` rows by `CB` columns of `C`: each
+/// block's sums stay in registers over the whole `k` loop (one load of `A`
+/// serves `CB` columns, one store per element at the end) instead of a load
+/// and a store of `C` for every term. Every element is summed in the same
+/// order as by [`kernel`] (first term, then `p` ascending), so both give the
+/// same values bit for bit (tested); rows and columns beyond the last full
+/// block go through [`kernel`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn blocked<const OVERWRITE: bool>(
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: f64,
+    a: &[f64],
+    lda: usize,
+    b: &[f64],
+    b_rs: usize,
+    b_cs: usize,
+    c: &mut [f64],
+    ldc: usize,
+) {
+    let (mb, nb) = (m - m % RB, n - n % CB);
+    for j0 in (0..nb).step_by(CB) {
+        for i0 in (0..mb).step_by(RB) {
+            let mut acc = [[0.0; RB]; CB];
+            let mut first = 0;
+            if OVERWRITE {
+                let a0: &[f64; RB] = a[i0..i0 + RB].try_into().expect("RB rows");
+                for (jj, accj) in acc.iter_mut().enumerate() {
+                    let s = alpha * b[(j0 + jj) * b_cs];
+                    for (x, ai) in accj.iter_mut().zip(a0) {
+                        *x = ai * s;
+                    }
+                }
+                first = 1;
+            } else {
+                for (jj, accj) in acc.iter_mut().enumerate() {
+                    let o = (j0 + jj) * ldc + i0;
+                    accj.copy_from_slice(&c[o..o + RB]);
+                }
+            }
+            for p in first..k {
+                let ap: &[f64; RB] = a[p * lda + i0..p * lda + i0 + RB]
+                    .try_into()
+                    .expect("RB rows");
+                for (jj, accj) in acc.iter_mut().enumerate() {
+                    let s = alpha * b[p * b_rs + (j0 + jj) * b_cs];
+                    for (x, ai) in accj.iter_mut().zip(ap) {
+                        *x += ai * s;
+                    }
+                }
+            }
+            for (jj, accj) in acc.iter().enumerate() {
+                let o = (j0 + jj) * ldc + i0;
+                c[o..o + RB].copy_from_slice(accj);
+            }
+        }
+        if mb < m {
+            // The last rows of these columns.
+            kernel::<OVERWRITE, false>(
+                m - mb,
+                k,
+                CB,
+                alpha,
+                &a[mb..],
+                lda,
+                &b[j0 * b_cs..],
+                b_rs,
+                b_cs,
+                &mut c[j0 * ldc + mb..],
+                ldc,
+            );
+        }
+    }
+    if nb < n {
+        // The last columns, all rows.
+        kernel::<OVERWRITE, false>(
+            m,
+            k,
+            n - nb,
+            alpha,
+            a,
+            lda,
+            &b[nb * b_cs..],
+            b_rs,
+            b_cs,
+            &mut c[nb * ldc..],
+            ldc,
+        );
+    }
 }
 
 /// The one loop nest behind the three products: `OVERWRITE` makes the
@@ -234,5 +332,26 @@ mod tests {
             9,
         );
         assert_eq!(into, acc);
+    }
+
+    /// The register-blocked loop nest gives the column kernel's values bit
+    /// for bit, full blocks and remainders alike, plain and transposed `B`.
+    #[test]
+    fn blocked_equals_the_column_kernel_bit_for_bit() {
+        for &(m, k, n) in &[(40, 15, 9), (9, 15, 9), (13, 4, 7), (8, 1, 3), (5, 2, 2)] {
+            let a: Vec<f64> = (0..m * k).map(|i| (i as f64 * 0.37).sin() * 1e3).collect();
+            let b: Vec<f64> = (0..k * n).map(|i| (i as f64 * 0.71).cos()).collect();
+            let c0: Vec<f64> = (0..m * n).map(|i| (i as f64 * 0.13).sin()).collect();
+            for (b_rs, b_cs) in [(1, k), (n, 1)] {
+                let (mut x, mut y) = (c0.clone(), c0.clone());
+                kernel::<false, false>(m, k, n, 0.7, &a, m, &b, b_rs, b_cs, &mut x, m);
+                blocked::<false>(m, k, n, 0.7, &a, m, &b, b_rs, b_cs, &mut y, m);
+                assert_eq!(x, y, "acc {m}x{k}x{n}");
+                let (mut x, mut y) = (vec![f64::NAN; m * n], vec![f64::NAN; m * n]);
+                kernel::<true, false>(m, k, n, 0.7, &a, m, &b, b_rs, b_cs, &mut x, m);
+                blocked::<true>(m, k, n, 0.7, &a, m, &b, b_rs, b_cs, &mut y, m);
+                assert_eq!(x, y, "into {m}x{k}x{n}");
+            }
+        }
     }
 }

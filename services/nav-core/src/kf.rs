@@ -89,12 +89,15 @@ impl<const N: usize> Kf<N> {
         Some(UpdateOutcome { dx, nis, s })
     }
 
-    /// The LDV filter's update: NIS gate and Joseph form in one pass, at
-    /// O(N^2 M) instead of O(N^3) (docs/filter.md, "Cost"). With `U = H P`
-    /// and `S = U H^T + R`, `K = U^T S^-1` and the Joseph form expands
-    /// exactly, for any gain, to `P - K U - (K U)^T + K S K^T`, eq. (K.4'):
-    /// the same matrix as [`Kf::update`] up to rounding (tested), never the
-    /// short form `P - K U` whose rounding can lose positive definiteness.
+    /// The LDV filter's update: NIS gate and covariance update in one pass,
+    /// at O(N^2 M) instead of O(N^3) (docs/filter.md, "Cost"). With
+    /// `U = H P`, `S = U H^T + R = L L^T` (Cholesky) and `V = L^-1 U`, the
+    /// gain is `K = U^T S^-1 = V^T L^-1`, `dx = V^T (L^-1 z)`, the NIS
+    /// `|L^-1 z|^2`, and the Joseph form (K.4) is `P - V^T V` with the block
+    /// of the consider states (K.2s) left as it was, eq. (K.4v): exactly
+    /// (K.4) for this gain, so the same matrix as [`Kf::update`] (with the
+    /// consider rows of its gain zeroed) up to rounding (tested). A non-
+    /// positive-definite `S` is [`Gated::Singular`].
     pub fn update_gated<const M: usize>(
         &mut self,
         z: &SVector<f64, M>,
@@ -125,9 +128,46 @@ impl<const N: usize> Kf<N> {
             (n..N).all(|c| (0..M).all(|j| h[(j, c)] == 0.0)),
             "H beyond the leading {n} states must be zero"
         );
-        // U^T = P H^T (P symmetric), summed only over the columns of H that
-        // are not all zero (the LDV rows never touch POS or BA): the same
-        // sums as the dense product, without its zero terms.
+        let ut = self.pht::<M, NA>(h);
+        let s = h * ut + r;
+        let Some(chol) = s.cholesky() else {
+            return Gated::Singular;
+        };
+        let l = chol.l();
+        // e = L^-1 z; NIS = |e|^2 = z^T S^-1 z.
+        let Some(e) = l.solve_lower_triangular(z) else {
+            return Gated::Singular;
+        };
+        let nis = e.norm_squared();
+        // A NaN NIS fails the gate too.
+        if nis.is_nan() || nis > gate {
+            return Gated::Rejected { nis, s };
+        }
+        // V^T = U^T L^-T, row by row: v_i = L^-1 u_i (forward substitution).
+        let mut vt = ut;
+        for i in 0..n {
+            for m in 0..M {
+                let mut x = vt[(i, m)];
+                for q in 0..m {
+                    x -= l[(m, q)] * vt[(i, q)];
+                }
+                vt[(i, m)] = x / l[(m, m)];
+            }
+        }
+        // eq. (K.3) with (K.2s): dx = V^T e, zero for a consider state.
+        let mut dx = vt * e;
+        for (i, _) in self.consider.iter().enumerate().filter(|x| *x.1) {
+            dx[i] = 0.0;
+        }
+        self.subtract_vtv::<M, NA>(&vt);
+        Gated::Updated(UpdateOutcome { dx, nis, s })
+    }
+
+    /// `U^T = P H^T` over the leading `NA` states, summed only over the
+    /// columns of H that are not all zero (the LDV rows never touch POS or
+    /// BA): the same sums as the dense product, without its zero terms.
+    fn pht<const M: usize, const NA: usize>(&self, h: &SMatrix<f64, M, N>) -> SMatrix<f64, N, M> {
+        let n = NA;
         let ps = self.p.as_slice();
         let mut ut = SMatrix::<f64, N, M>::zeros();
         for (c, pc) in ps.chunks_exact(N).take(n).enumerate() {
@@ -141,48 +181,47 @@ impl<const N: usize> Kf<N> {
                 }
             }
         }
-        let s = h * ut + r;
-        let Some(s_inv) = s.try_inverse() else {
-            return Gated::Singular;
-        };
-        let nis = (z.transpose() * s_inv * z)[(0, 0)];
-        // A NaN NIS fails the gate too.
-        if nis.is_nan() || nis > gate {
-            return Gated::Rejected { nis, s };
-        }
-        let mut k = ut * s_inv; // eq. (K.2)
-        for (i, _) in self.consider.iter().enumerate().filter(|x| *x.1) {
-            k.row_mut(i).fill(0.0); // (K.2s): a consider state's gain
-        }
-        let dx = k * z; // eq. (K.3)
+        ut
+    }
 
-        // eq. (K.4'): P - K U - (K U)^T + K S K^T = P + X + X^T with
-        // X = K W, W = S K^T / 2 - U; W^T = (K S) / 2 - U^T. Upper triangle
-        // of X + X^T, sum_m (K[i, m] W^T[j, m] + W^T[i, m] K[j, m]), computed
-        // column by column (contiguous, no N x N temporary), then mirrored
-        // (P is symmetric on entry).
-        let wt = 0.5 * (k * s) - ut;
-        let (ks, ws) = (k.as_slice(), wt.as_slice());
+    /// eq. (K.4v): `P <- P - V^T V` (`vt` = V^T, N x M), the block of the
+    /// consider states (K.2s) unchanged. Upper triangle column by column
+    /// (contiguous), then mirrored, so P stays exactly symmetric.
+    fn subtract_vtv<const M: usize, const NA: usize>(&mut self, vt: &SMatrix<f64, N, M>) {
+        let n = NA;
+        let vs = vt.as_slice();
+        let consider = self.consider;
         let ps = self.p.as_mut_slice();
         for j in 0..n {
             let len = j + 1;
-            let kc: [&[f64]; M] = std::array::from_fn(|m| &ks[m * N..m * N + len]);
-            let wc: [&[f64]; M] = std::array::from_fn(|m| &ws[m * N..m * N + len]);
-            let kj: [f64; M] = std::array::from_fn(|m| ks[j + m * N]);
-            let wj: [f64; M] = std::array::from_fn(|m| ws[j + m * N]);
+            let vc: [&[f64]; M] = std::array::from_fn(|m| &vs[m * N..m * N + len]);
+            let vj: [f64; M] = std::array::from_fn(|m| vs[j + m * N]);
             let pc = &mut ps[j * N..j * N + len];
-            for i in 0..len {
-                let mut x = 0.0;
-                for m in 0..M {
-                    x += kc[m][i] * wj[m] + wc[m][i] * kj[m];
+            if consider[j] {
+                for (i, p) in pc.iter_mut().enumerate() {
+                    if !consider[i] {
+                        *p -= (0..M).map(|m| vc[m][i] * vj[m]).sum::<f64>();
+                    }
                 }
-                pc[i] += x;
+            } else if M == 3 {
+                // The same sums as below, zipped so the loop has no index checks.
+                let (a, b, c) = (vj[0], vj[1], vj[2]);
+                for (((p, x0), x1), x2) in pc.iter_mut().zip(vc[0]).zip(vc[1]).zip(vc[2]) {
+                    *p -= x0 * a + x1 * b + x2 * c;
+                }
+            } else {
+                for (i, p) in pc.iter_mut().enumerate() {
+                    let mut x = 0.0;
+                    for m in 0..M {
+                        x += vc[m][i] * vj[m];
+                    }
+                    *p -= x;
+                }
             }
             for i in 0..j {
                 ps[j + i * N] = ps[i + j * N];
             }
         }
-        Gated::Updated(UpdateOutcome { dx, nis, s })
     }
 
     /// Force exact symmetry (rounding in the products breaks it slightly).
@@ -275,6 +314,39 @@ mod tests {
                 prop_assert!(eig.iter().all(|&e| e > -1e-12), "{:?}", eig);
                 // The update never increases the variance of any state.
                 for i in 0..3 { prop_assert!(kf.p[(i, i)] <= p0[(i, i)] + 1e-12); }
+            }
+        }
+    }
+
+    proptest! {
+        /// (K.4v): the update the navigator runs keeps P exactly symmetric
+        /// and positive semi-definite, never increases a variance, and
+        /// leaves a consider state's variance as it was.
+        #[test]
+        fn gated_update_keeps_p_symmetric_psd(
+            a in prop::array::uniform25(-1.0f64..1.0),
+            hrow in prop::array::uniform15(-2.0f64..2.0),
+            rdiag in prop::array::uniform3(1e-6f64..1.0),
+            consider in 0usize..6,
+        ) {
+            let a = SMatrix::<f64, 5, 5>::from_row_slice(&a);
+            let p0 = a * a.transpose() + SMatrix::<f64, 5, 5>::identity() * 1e-9;
+            let mut kf = Kf::<5>::new(p0);
+            if consider < 5 {
+                kf.consider[consider] = true;
+            }
+            let h = SMatrix::<f64, 3, 5>::from_row_slice(&hrow);
+            let r = Matrix3::from_diagonal(&Vector3::new(rdiag[0], rdiag[1], rdiag[2]));
+            if let Gated::Updated(_) = kf.update_gated(&Vector3::new(0.1, -0.2, 0.05), &h, &r, f64::INFINITY) {
+                prop_assert!(kf.p == kf.p.transpose());
+                let eig = kf.p.symmetric_eigenvalues();
+                prop_assert!(eig.iter().all(|&e| e > -1e-12), "{:?}", eig);
+                for i in 0..5 {
+                    prop_assert!(kf.p[(i, i)] <= p0[(i, i)] + 1e-12);
+                }
+                if consider < 5 {
+                    prop_assert_eq!(kf.p[(consider, consider)], p0[(consider, consider)]);
+                }
             }
         }
     }

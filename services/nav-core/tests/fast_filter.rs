@@ -1,6 +1,6 @@
 //! The optimised filter equals the plain dense one: the structured
 //! discretisation and propagation (eq. (F.8'), (L.11''), in pairs (L.11p)) and the O(N^2 M)
-//! Joseph update (K.4') give the same matrices as the dense reference
+//! Joseph update (K.4v) give the same matrices as the dense reference
 //! implementations, kept for this test, within 1e-9 relative over a
 //! simulated drive (measured: far smaller; printed).
 use nalgebra::{SMatrix, SVector};
