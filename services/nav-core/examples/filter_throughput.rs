@@ -1,13 +1,16 @@
 //! Bench binary: cost per IMU epoch of the whole navigator (mechanisation,
 //! covariance propagation, 3-D LDV/NHC update at 100 Hz, feedback) on a
 //! simulated drive, alignment and navigation timed apart.
-//! `cargo run --release -p nav-core --example filter_throughput [-- REPEATS [hour|paper|short]]`
-//! (default: 5 repeats of the one-hour drive). The drive is simulated and
+//! `cargo run --release -p nav-core --example filter_throughput [-- REPEATS [hour|paper|short] [MODEL]]`
+//! (default: 5 repeats of the one-hour drive, the default model; MODEL is
+//! `realistic`, `paper` or `traditional`, as `ldvnav calibrate --model`). The drive is simulated and
 //! aligned once; each repeat replays the navigation phase from a clone of
 //! the aligned navigator, and the best repeat is reported. `short` (6.5-min
 //! drive, 60 s static) is for `scripts/filter_instructions.sh` (callgrind).
 use nav_core::Phase;
-use nav_sim::replay::{ldv_samples, navigator, push_epoch};
+use nav_core::navigator::{Navigator, NavigatorConfig};
+use nav_core::preset::FilterModel;
+use nav_sim::replay::{ldv_samples, push_epoch};
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Instant;
 
@@ -26,7 +29,19 @@ fn main() {
     };
     let rec = simulate(&profile, &cfg);
     let ldv = ldv_samples(&rec);
-    let mut nav = navigator(&rec, static_s);
+    let model: FilterModel = std::env::args()
+        .nth(3)
+        .map_or(Ok(FilterModel::Realistic), |m| m.parse())
+        .expect("model: realistic, paper or traditional");
+    // As `nav_sim::replay::navigator`, with the model's configuration.
+    let mut ins = nav_core::InsConfig::new(rec.config.start);
+    ins.static_s = static_s;
+    ins.coarse_s = nav_core::settings::coarse_s_for(static_s);
+    let mut nav = Navigator::new(NavigatorConfig {
+        ins,
+        ldv: model.config(),
+    })
+    .expect("a preset is valid");
 
     // Alignment, once: until the navigator hands over to the aided filter.
     let mut j = 0;
@@ -57,7 +72,8 @@ fn main() {
         updates = std::hint::black_box(nav.state()).counters.updates;
     }
     println!(
-        "{drive} drive: alignment {k_nav} epochs, {:.3} us/epoch; navigation + calibration filter: {n_nav} epochs ({updates} LDV/NHC updates), {:.3} us/epoch ({:.0} epochs/s); best of {repeats}",
+        "{drive} drive, {} model: alignment {k_nav} epochs, {:.3} us/epoch; navigation + calibration filter: {n_nav} epochs ({updates} LDV/NHC updates), {:.3} us/epoch ({:.0} epochs/s); best of {repeats}",
+        model.name(),
         t_align * 1e6,
         best * 1e6,
         1.0 / best

@@ -149,28 +149,14 @@ impl LdvFilter {
         self.coupling += b;
     }
 
-    /// `P <- (I + B) P (I + B)^T` with the accumulated coupling `B` (rows
-    /// PHI and VEL, columns IMU_SF), eq. (L.22); after the epochs' `Phi`
-    /// (their order only matters at second order in dt).
+    /// `P <- (I + B) P (I + B)^T` with the accumulated coupling `B`, eq.
+    /// (L.22) ([`propagate::couple`]); after the epochs' `Phi` (their order
+    /// only matters at second order in dt).
     fn apply_coupling(&mut self) {
         if !self.cfg.imu.estimate {
             return;
         }
-        const R: usize = 6;
-        const K: usize = idx::N_IMU_SF;
-        let c0 = idx::IMU_SF.start;
-        let b = self.coupling;
-        let p = &mut self.kf.p;
-        let t: SMatrix<f64, R, { idx::N }> = b * p.fixed_view::<K, { idx::N }>(c0, 0);
-        let w: SMatrix<f64, R, R> = t.fixed_view::<R, K>(0, c0) * b.transpose();
-        for r in 0..R {
-            for c in 0..idx::N {
-                p[(r, c)] += t[(r, c)];
-                p[(c, r)] += t[(r, c)];
-            }
-        }
-        let mut top = p.fixed_view_mut::<R, R>(0, 0);
-        top += w;
+        propagate::couple(&mut self.kf.p, &self.coupling, &mut self.work);
         self.coupling = Coupling::zeros();
     }
 

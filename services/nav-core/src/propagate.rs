@@ -17,6 +17,7 @@
 use crate::error_model::{Gdyn, Mat15};
 use crate::gemm::{gemm_acc, gemm_into};
 use crate::idx;
+use crate::imu_scale::Coupling;
 use nalgebra::{SMatrix, SVector};
 
 const D: usize = idx::N_DYN;
@@ -36,6 +37,8 @@ pub struct PropWork {
     ygt: SMatrix<f64, D, D>,
     /// A pair's `c2 G2 Qc`.
     t: Gdyn,
+    /// `(B P)^T` of (L.22), [`couple`].
+    bp_t: SMatrix<f64, N, 6>,
 }
 
 impl Default for PropWork {
@@ -44,6 +47,7 @@ impl Default for PropWork {
             yt: SMatrix::zeros(),
             ygt: SMatrix::zeros(),
             t: Gdyn::zeros(),
+            bp_t: SMatrix::zeros(),
         }
     }
 }
@@ -226,6 +230,62 @@ fn apply<const NA: usize>(
     // Bias diagonal: Qc q_dt (Y does not reach the bias-bias block).
     for j in D..S {
         ps[j + j * N] += qc_diag[j] * q_dt;
+    }
+}
+
+/// `P <- (I + B) P (I + B)^T`, eq. (L.22): `B` the coupling of the IMU
+/// states (rows PHI then VEL, columns [`idx::IMU_SF`]) summed over the
+/// epochs of a propagation pair. `B` is block-sparse by (L.22): the PHI
+/// rows couple the three gyro states, the VEL rows the two accelerometer
+/// states, so `(B P)^T = P[:, IMU] B^T` takes 3x3 + 3x2 columns of P (5 x N
+/// multiply-adds instead of 6 x 5 x N). P changes in its first 6 rows and
+/// columns: `P[i, r] += (B P)[r, i]` down the columns (contiguous), the
+/// top 6x6 block also gains `(B P)^T + B P_II B^T` (upper triangle), and the
+/// rows are mirrored from the columns, so P stays exactly symmetric.
+pub fn couple(p: &mut PMat, b: &Coupling, w: &mut PropWork) {
+    const R: usize = 6;
+    let c0 = idx::IMU_SF.start;
+    debug_assert!(
+        (0..3).all(|r| (3..5).all(|k| b[(r, k)] == 0.0))
+            && (3..R).all(|r| (0..3).all(|k| b[(r, k)] == 0.0)),
+        "the coupling's block structure of (L.22)"
+    );
+    let bs = b.as_slice();
+    {
+        let (ps, t) = (p.as_slice(), w.bp_t.as_mut_slice());
+        // Columns 0..3: P[:, IMU 0..3] B[0..3, 0..3]^T (B[(k, r)] = b[r, k] = bs[r + 6 k]).
+        gemm_into(N, 3, 3, 1.0, &ps[c0 * N..], N, bs, R, 1, t, N);
+        // Columns 3..6: P[:, IMU 3..5] B[3..6, 3..5]^T.
+        gemm_into(
+            N,
+            2,
+            3,
+            1.0,
+            &ps[(c0 + 3) * N..],
+            N,
+            &bs[3 + 3 * R..],
+            R,
+            1,
+            &mut t[3 * N..],
+            N,
+        );
+    }
+    // B P_II B^T (6 x 6) = B (P B^T)[IMU, :].
+    let bpb: SMatrix<f64, R, R> = b * w.bp_t.fixed_view::<{ idx::N_IMU_SF }, R>(c0, 0);
+    let (ps, t) = (p.as_mut_slice(), w.bp_t.as_slice());
+    for r in 0..R {
+        for (x, y) in ps[r * N..(r + 1) * N].iter_mut().zip(&t[r * N..(r + 1) * N]) {
+            *x += y;
+        }
+    }
+    for r in 0..R {
+        for i in 0..=r {
+            ps[i + r * N] += t[r + i * N] + bpb[(i, r)];
+            ps[r + i * N] = ps[i + r * N];
+        }
+        for c in R..N {
+            ps[r + c * N] = ps[c + r * N];
+        }
     }
 }
 

@@ -181,3 +181,36 @@ fn reading_the_covariance_changes_nothing() {
     assert_eq!(format!("{a:?}"), format!("{b:?}"));
     assert_eq!(quiet.covariance().copied(), read.covariance().copied());
 }
+
+/// (L.22): the block-sparse coupling equals the dense `(I + B) P (I + B)^T`
+/// and keeps P exactly symmetric.
+#[test]
+fn imu_coupling_matches_the_dense_product() {
+    use nav_core::imu_scale::Coupling;
+    use nav_core::propagate::{couple, PropWork};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut worst = 0.0f64;
+    for trial in 0..50 {
+        let a = SMatrix::<f64, { idx::N }, { idx::N }>::from_fn(|_, _| rng.gen_range(-1.0..1.0));
+        let p0 = a * a.transpose();
+        let mut b = Coupling::zeros();
+        for r in 0..6 {
+            for k in 0..idx::N_IMU_SF {
+                if (r < 3) == (k < 3) {
+                    b[(r, k)] = rng.gen_range(-1e-3..1e-3);
+                }
+            }
+        }
+        let mut big = SMatrix::<f64, { idx::N }, { idx::N }>::identity();
+        big.fixed_view_mut::<6, { idx::N_IMU_SF }>(0, idx::IMU_SF.start)
+            .copy_from(&b);
+        let want = big * p0 * big.transpose();
+        let mut p = p0;
+        couple(&mut p, &b, &mut PropWork::default());
+        let e = rel(&p, &want);
+        worst = worst.max(e);
+        assert!(e < 1e-12, "trial {trial}: {e:e}");
+        assert_eq!(p, p.transpose(), "trial {trial}: not symmetric");
+    }
+    println!("50 couplings: worst relative difference {worst:.1e}");
+}
