@@ -7,9 +7,9 @@
 //! aligned once; each repeat replays the navigation phase from a clone of
 //! the aligned navigator, and the best repeat is reported. `short` (6.5-min
 //! drive, 60 s static) is for `scripts/filter_instructions.sh` (callgrind).
-use nav_core::Phase;
 use nav_core::navigator::{Navigator, NavigatorConfig};
 use nav_core::preset::FilterModel;
+use nav_core::Phase;
 use nav_sim::replay::{ldv_samples, push_epoch};
 use nav_sim::{drives, simulate, SimConfig};
 use std::time::Instant;

@@ -112,9 +112,10 @@ impl Default for ImuSpec {
             gyro_nonorth_sigma_rad: 10.0 * arcsec,
             accel_scale_sigma: 40e-6,
             accel_nonorth_sigma_rad: 10.0 * arcsec,
-            // The yaw rate seen by the forward gyro: a realistic car's
-            // turns alias into it (L.21a).
-            consider: [false, false, true, false, false],
+            // The vertical gyro's scale factor, the yaw rate seen by the
+            // forward gyro and the right accelerometer's scale factor: a
+            // realistic car's turns alias into them (L.21a).
+            consider: [true, false, true, true, false],
         }
     }
 }

@@ -274,7 +274,10 @@ pub fn couple(p: &mut PMat, b: &Coupling, w: &mut PropWork) {
     let bpb: SMatrix<f64, R, R> = b * w.bp_t.fixed_view::<{ idx::N_IMU_SF }, R>(c0, 0);
     let (ps, t) = (p.as_mut_slice(), w.bp_t.as_slice());
     for r in 0..R {
-        for (x, y) in ps[r * N..(r + 1) * N].iter_mut().zip(&t[r * N..(r + 1) * N]) {
+        for (x, y) in ps[r * N..(r + 1) * N]
+            .iter_mut()
+            .zip(&t[r * N..(r + 1) * N])
+        {
             *x += y;
         }
     }

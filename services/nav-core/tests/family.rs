@@ -1,7 +1,8 @@
 //! The Monte-Carlo tier over the family of cars (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"): 30 realistic cars and 10 ideal ones, each with
-//! its own town drive, IMU biases and noise and a true calibration drawn
-//! from the filter's prior, seeds fixed. The default (realistic) model,
+//! its own town drive, IMU biases and noise (on a realistic car also the
+//! IMU's scale factors and non-orthogonality, `family::family_sensors`) and
+//! a true calibration drawn from the filter's prior, seeds fixed. The default (realistic) model,
 //! configured for these sensors (no bias drift), must
 //! keep dk, phi_x, phi_z, l_bg_y and l_mg_x - l_bg_x inside 2x the tight
 //! bounds on realistic cars and inside them on ideal ones, every quantity

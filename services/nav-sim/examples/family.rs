@@ -1,6 +1,7 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift]`.
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS]`
+//! (`nhc`: the NHC rows' white sigma and floor, for probing (L.10c); default the model's).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -25,6 +26,10 @@ fn main() {
         _ => LdvFilterConfig::default(),
     };
     let mut base = base;
+    if let Ok(s) = get("nhc", "").parse::<f64>() {
+        base.nhc_sigma_lat_mps = s;
+        base.nhc_sigma_up_mps = s;
+    }
     if get("spec", "default") == "nodrift" {
         nav_core::spec::SensorSpec::no_drift()
             .apply(&mut base)
@@ -45,7 +50,7 @@ fn main() {
                 let r = family::run(seed, car, base, len);
                 let z: Vec<String> = (0..9).map(|k| format!("{:+.1}", r.err[k] / r.sigma[k])).collect();
                 println!(
-                    "seed {seed} {car:?}: {:.1} km, {} upd {} gated {} zupt | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.1} mm dl_x {:+.1} mm | z {}",
+                    "seed {seed} {car:?}: {:.1} km, {} upd {} gated {} zupt | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.1} mm dl_x {:+.1} mm | fwd accel scale {:+.1} ppm | z {}",
                     r.distance_m / 1e3,
                     r.updates,
                     r.gated,
@@ -55,6 +60,7 @@ fn main() {
                     r.err[1].to_degrees(),
                     r.err[4] * 1e3,
                     r.err[8] * 1e3,
+                    r.fwd_accel_scale * 1e6,
                     z.join(" ")
                 );
                 let rn = r.state.row_noise;

@@ -50,6 +50,13 @@ fn main() {
     if a.iter().any(|s| s == "nodrift") {
         model.noise = nav_core::error_model::ImuNoise::navigation_grade();
     }
+    if let Some(v) = a.iter().find_map(|s| s.strip_prefix("consider=")) {
+        // consider=0,2,3: the IMU states (idx::IMU_SF order) carried as consider parameters.
+        model.imu.consider = [false; 5];
+        for i in v.split(',').filter(|t| !t.is_empty()) {
+            model.imu.consider[i.parse::<usize>().expect("state index")] = true;
+        }
+    }
     if a.iter().any(|s| s == "noimu") {
         model.imu = nav_core::imu_scale::ImuSpec::off();
     }

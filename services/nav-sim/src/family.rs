@@ -173,7 +173,24 @@ impl RunLength {
 /// Run seed `seed` of `car` through a navigator with `ldv` (its prior
 /// replaced by [`with_mc_prior`]) on a town drive of `len`.
 pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig, len: RunLength) -> RunResult {
-    run_sensors(seed, car, Effects::NONE, ldv, len)
+    run_sensors(seed, car, family_sensors(car), ldv, len)
+}
+
+/// The sensors of the family's cars. A realistic car carries a real IMU:
+/// scale factors and non-orthogonality drawn per seed from the data-sheet
+/// ranges of (T.19) (no bias drift: its biases are random constants), so
+/// that dk's sigma, which includes the forward accelerometer's data-sheet
+/// scale factor (L.23), is checked against IMUs that have one. The ideal
+/// car keeps a perfect-scale IMU: the clean reference of the paper's
+/// comparison.
+pub fn family_sensors(car: Car) -> Effects {
+    match car {
+        Car::Realistic => Effects {
+            imu_errors: true,
+            ..Effects::NONE
+        },
+        Car::Ideal => Effects::NONE,
+    }
 }
 
 /// [`run`] with the real-sensor effects `on` (issue 15).
