@@ -47,6 +47,12 @@ fn realistic_model_is_right_and_honest_across_the_family() {
         );
     }
     println!("{}", family::table(&all));
+    // Per kind of car too (the rules below are over all 40): the realistic
+    // cars' own figures are what docs/ldv-filter.md quotes.
+    for car in [Car::Realistic, Car::Ideal] {
+        let some: Vec<RunResult> = all.iter().filter(|r| r.car == car).cloned().collect();
+        println!("{car:?} cars only:\n{}", family::table(&some));
+    }
     let v = family::verdict(&all, false);
     // Every rule of the verdict (bounds, 4 sigma, converged flags, at most
     // 1 % of the pairs outside 3 sigma, gated fraction), then the mean
