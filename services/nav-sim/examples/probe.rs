@@ -19,6 +19,11 @@ fn main() {
                 d.pitch_centre_fwd_m = 0.0;
                 d.pitch_centre_below_m = 0.0
             }
+            "nopcz" => d.pitch_centre_below_m = 0.0,
+            "noraxis" => {
+                d.roll_axis_below_m = 0.25;
+                d.roll_axis_right_m = 0.0
+            }
             "noroad" => d.road = Default::default(),
             "noroadroll" => d.road.roll_rms_rad = 0.0,
             "noroadpitch" => d.road.pitch_rms_rad = 0.0,
