@@ -98,7 +98,7 @@ fn blocked<const OVERWRITE: bool>(
     c: &mut [f64],
     ldc: usize,
 ) {
-    if m % RB != 0 {
+    if !m.is_multiple_of(RB) {
         // Measured: a remainder of rows costs more through the column
         // kernel than the blocks save (the paper's 23 states: +170
         // instructions per epoch), so only whole blocks of rows are blocked.
