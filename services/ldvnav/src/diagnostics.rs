@@ -48,7 +48,11 @@ pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
         .map(|(i, n)| {
             (
                 (*n).to_string(),
-                json!({"value": st.imu_scale.x[i], "sigma": st.imu_scale_sigma[i]}),
+                json!({
+                    "value": st.imu_scale.x[i],
+                    "sigma": st.imu_scale_sigma[i],
+                    "consider": st.imu_consider[i],
+                }),
             )
         })
         .collect();
@@ -147,15 +151,26 @@ pub fn print_diagnostics(st: &NavigatorState) {
     if st.imu_scale_sigma[0] > 0.0 {
         let v: Vec<String> = (0..nav_core::idx::N_IMU_SF)
             .map(|i| {
-                format!(
-                    "{} {:+.1} +- {:.1} ppm",
-                    IMU_STATE_NAMES[i],
-                    st.imu_scale.x[i] * 1e6,
-                    st.imu_scale_sigma[i] * 1e6
-                )
+                if st.imu_consider[i] {
+                    format!(
+                        "{} not estimated (consider: data sheet +- {:.1} ppm)",
+                        IMU_STATE_NAMES[i],
+                        st.imu_scale_sigma[i] * 1e6
+                    )
+                } else {
+                    format!(
+                        "{} {:+.1} +- {:.1} ppm",
+                        IMU_STATE_NAMES[i],
+                        st.imu_scale.x[i] * 1e6,
+                        st.imu_scale_sigma[i] * 1e6
+                    )
+                }
             })
             .collect();
         println!("  IMU (L.21): {}", v.join(", "));
+        if st.imu_consider.iter().any(|&c| c) {
+            println!("  a realistic car's turns alias into the IMU states marked consider: they keep the data sheet's sigma, and the others' sigmas include them (L.21a)");
+        }
         println!("  dk's sigma includes the forward accelerometer's scale factor, which LDV-only aiding cannot tell from dk (L.23)");
     }
     let names = crate::plots::CAL_NAMES;

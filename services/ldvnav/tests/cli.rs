@@ -278,6 +278,12 @@ fn kfgins_increment_file_calibrates_like_the_csv() {
             o.to_str().unwrap(),
         ]);
         assert!(ok, "{text}");
+        // The default model carries three IMU states as consider parameters
+        // (L.21a): the output says so rather than printing them as estimates.
+        assert!(
+            text.contains("gyro_z_scale not estimated (consider"),
+            "{text}"
+        );
         json(&o.join("calibration.json"))
     };
     let a = run(&f("imu.csv"), "csv", "a");
@@ -297,4 +303,20 @@ fn kfgins_increment_file_calibrates_like_the_csv() {
         assert!((x - y).abs() < 1e-9, "l_bg_m[{i}]: {x} vs {y}");
     }
     assert_eq!(a["updates"], b["updates"]);
+    let imu = &a["diagnostics"]["imu"];
+    let consider: Vec<bool> = [
+        "gyro_z_scale",
+        "yaw_rate_into_gyro_x_rad",
+        "yaw_rate_into_gyro_y_rad",
+        "accel_x_scale",
+        "forward_force_into_accel_x_rad",
+    ]
+    .iter()
+    .map(|n| {
+        imu[n]["consider"]
+            .as_bool()
+            .unwrap_or_else(|| panic!("{n}: {imu}"))
+    })
+    .collect();
+    assert_eq!(consider, [true, false, true, true, false], "{imu}");
 }

@@ -290,6 +290,12 @@ impl LdvFilter {
         }
     }
 
+    /// Which IMU states are consider parameters (K.2s), (L.21a) (none when
+    /// the IMU states are off).
+    pub fn imu_consider(&self) -> [bool; idx::N_IMU_SF] {
+        std::array::from_fn(|k| self.cfg.imu.estimate && self.kf.consider[idx::IMU_SF.start + k])
+    }
+
     /// 1-sigma of the IMU states ([`idx::IMU_SF`] order; 0 when not estimated).
     pub fn sigma_imu(&self) -> [f64; idx::N_IMU_SF] {
         std::array::from_fn(|k| {

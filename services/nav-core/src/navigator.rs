@@ -330,6 +330,7 @@ impl Navigator {
                     gate: GateWatch::default(),
                     imu_scale: ImuScale::default(),
                     imu_scale_sigma: [f64::NAN; crate::idx::N_IMU_SF],
+                    imu_consider: [false; crate::idx::N_IMU_SF],
                 }
             }
             Some(a) => {
@@ -354,6 +355,7 @@ impl Navigator {
                     gate: a.filt.gate,
                     imu_scale: a.filt.imu,
                     imu_scale_sigma: a.filt.sigma_imu(),
+                    imu_consider: a.filt.imu_consider(),
                 }
             }
         }

@@ -96,6 +96,9 @@ pub struct NavigatorState {
     pub imu_scale: ImuScale,
     /// Their 1-sigma (0 when not estimated).
     pub imu_scale_sigma: [f64; crate::idx::N_IMU_SF],
+    /// Which of them are consider parameters (L.21a): never updated, so
+    /// the value stays the prior's and the sigma is the data sheet's.
+    pub imu_consider: [bool; crate::idx::N_IMU_SF],
 }
 
 /// A queued reading used during [`crate::navigator::Navigator::push_imu`].
