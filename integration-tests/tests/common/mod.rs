@@ -158,28 +158,33 @@ pub fn truth(rec: &Recording) -> [f64; 8] {
     rec.config.true_calibration()
 }
 
-/// The last fusiond status of a log.
-pub fn last_status(log: &ldvnav::report::Logs) -> ldvnav_types::FusionStatus {
+/// The last record of a log that `pick` takes; panics naming `what` if none.
+fn last_record<T>(
+    log: &ldvnav::report::Logs,
+    what: &str,
+    pick: impl Fn(&ldvnav_log::Record) -> Option<T>,
+) -> T {
     log.records
         .iter()
         .rev()
-        .find_map(|r| match r {
-            ldvnav_log::Record::FusionStatus(s) => Some(*s),
-            _ => None,
-        })
-        .expect("a fusiond status in the log")
+        .find_map(pick)
+        .unwrap_or_else(|| panic!("no {what} in the log"))
+}
+
+/// The last fusiond status of a log.
+pub fn last_status(log: &ldvnav::report::Logs) -> ldvnav_types::FusionStatus {
+    last_record(log, "fusiond status", |r| match r {
+        ldvnav_log::Record::FusionStatus(s) => Some(*s),
+        _ => None,
+    })
 }
 
 /// The last calibration message of a log.
 pub fn last_calibration(log: &ldvnav::report::Logs) -> ldvnav_types::CalibrationMsg {
-    log.records
-        .iter()
-        .rev()
-        .find_map(|r| match r {
-            ldvnav_log::Record::Calibration(c) => Some(*c),
-            _ => None,
-        })
-        .expect("a calibration message in the log")
+    last_record(log, "calibration message", |r| match r {
+        ldvnav_log::Record::Calibration(c) => Some(*c),
+        _ => None,
+    })
 }
 
 /// A Python that imports `module`: `LDVNAV_PYTHON`, else `target/pyvenv`

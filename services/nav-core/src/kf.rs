@@ -38,7 +38,8 @@ pub enum Gated<const N: usize, const M: usize = 3> {
         /// Its innovation covariance.
         s: SMatrix<f64, M, M>,
     },
-    /// `S` singular; nothing changed.
+    /// `S` not positive definite (its Cholesky factorisation failed, as for
+    /// a singular `S`); nothing changed.
     Singular,
 }
 
