@@ -19,6 +19,9 @@ pub mod velocity_flags {
     pub const ZUPT: u32 = 1 << 4;
     /// Below the minimum speed for an update.
     pub const LOW_SPEED: u32 = 1 << 5;
+    /// Held for the next reading: the two are fused in one update
+    /// (docs/ldv-filter.md (L.15b)); that one's flags say how it went.
+    pub const HELD: u32 = 1 << 6;
 }
 
 /// Compensated LDV velocity, one per LDV reading used (`ldvnav/velocity`).

@@ -89,6 +89,7 @@ pub fn velocity_msg(
         LdvOutcome::Gated { .. } => velocity_flags::GATED,
         LdvOutcome::Zupt => velocity_flags::ZUPT | velocity_flags::LOW_SPEED,
         LdvOutcome::Slow => velocity_flags::LOW_SPEED,
+        LdvOutcome::Held => velocity_flags::HELD,
         LdvOutcome::Queued | LdvOutcome::Aligning | LdvOutcome::Late => 0,
     };
     if all_converged(st) {

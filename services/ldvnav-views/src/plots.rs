@@ -93,7 +93,8 @@ pub fn velocity(m: &VelocityMsg, wall_ns: u64) -> Value {
         "v_east_mps": m.v_b_n_mps[0], "v_north_mps": m.v_b_n_mps[1], "v_up_mps": m.v_b_n_mps[2],
         "valid": f(velocity_flags::VALID), "calibrated": f(velocity_flags::CALIBRATED),
         "updated": f(velocity_flags::UPDATED), "gated": f(velocity_flags::GATED),
-        "zupt": f(velocity_flags::ZUPT), "low_speed": f(velocity_flags::LOW_SPEED)})
+        "zupt": f(velocity_flags::ZUPT), "low_speed": f(velocity_flags::LOW_SPEED),
+        "held": f(velocity_flags::HELD)})
 }
 
 /// The view of fusiond's status.

@@ -2,7 +2,8 @@
 //! keeps them): the INS at the reading's time and over its window
 //! (L.15), (L.17)-(L.19), the smoothed
 //! acceleration rates of the car states (L.3b), the measurement (L.1)-(L.9),
-//! the colour-aware row noise (L.10)-(L.10d), the gated update or a ZUPT,
+//! the colour-aware row noise (L.10)-(L.10d), the gated update of one or
+//! two readings (L.15b) or a ZUPT,
 //! and the closed-loop feedback (L.14).
 use crate::align::feedback;
 use crate::earth;
@@ -13,6 +14,7 @@ use crate::ldv_meas::{
     measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S, PITCH_INPUT_S,
     SLIP_BASIS_S,
 };
+use crate::ldv_pair::{Group, Held, Reading};
 use crate::mech::Strapdown;
 use crate::navigator::{CompensatedVelocity, LdvSample};
 use crate::stationary::StationaryDetector;
@@ -68,6 +70,8 @@ pub(crate) struct Aided {
     pub(crate) fwd_lp: LowPasses<3>,
     /// The forward acceleration's input low-pass of the pitch basis (L.3b).
     pub(crate) fwd_in: LowPasses<1>,
+    /// A moving reading waiting for its partner (L.15b).
+    pub(crate) held: Option<Held>,
 }
 
 /// Whether a reading can be used now.
@@ -106,6 +110,14 @@ impl Aided {
     /// Use an LDV sample whose window the history covers ([`Aided::readiness`]).
     pub(crate) fn use_ldv(&mut self, l: &LdvSample) -> LdvOutcome {
         let (h, tau) = self.tau(l);
+        // (L.15b) a held reading this one cannot join is fused alone first,
+        // so that this reading's measurement sees its feedback.
+        if let Some(p) = self.held {
+            let moving = l.speed_mps.abs() >= self.filt.cfg.min_speed_mps;
+            if !(moving && p.pairs_with(tau)) {
+                self.fuse_held_alone();
+            }
+        }
         let Some(win) = self.hist.window(tau, h) else {
             self.filt.counters.late += 1;
             return LdvOutcome::Late;
@@ -219,39 +231,83 @@ impl Aided {
                 (None, LdvOutcome::Slow)
             }
         } else {
-            // (L.10c): each row's white variance times its correlation factor.
-            let nz = &a.filt.noise;
-            let var_m = [
-                nz.variance(0, nhc_lat * nhc_lat),
-                nz.variance(1, sig_fwd * sig_fwd),
-                nz.variance(2, nhc_up * nhc_up),
-            ];
-            let r = m.c_nm * Mat3::from_diagonal(&Vec3::from(var_m)) * m.c_nm.transpose();
-            // (L.20) the forward residual relative to the reading, for the
-            // lock-out watch's recovery.
-            a.filt
-                .gate
-                .note_residual(((m.c_nm.transpose() * m.z)[1] / y).abs());
-            let (dx, out, s) = a.filt.update(&m.z, &m.h, &r);
-            if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
-                a.last_nis = nis;
+            let one = Reading {
+                tau_s: tau,
+                t_s: l.t_s,
+                z: m.z,
+                h: m.h,
+                c_nm: m.c_nm,
+                y_mps: y,
+                var_fwd: sig_fwd * sig_fwd,
+            };
+            let per = a.filt.cfg.readings_per_update;
+            let (lat2, up2) = (nhc_lat * nhc_lat, nhc_up * nhc_up);
+            match a.held.take() {
+                // (L.15b) the second of a pair (a held reading this one
+                // could not join was fused alone above).
+                Some(p) => a.fuse(&Group::of(&p.reading, Some(&one), per, lat2, up2)),
+                None if per > 1 => {
+                    a.held = Some(Held {
+                        reading: one,
+                        at_s: cur.t_s,
+                    });
+                    (None, LdvOutcome::Held)
+                }
+                None => a.fuse(&Group::of(&one, None, per, lat2, up2)),
             }
-            if let Some(s) = s {
-                // (L.10d): the rows' residuals and the state part of their
-                // variance, in m axes, feed the noise statistics.
-                let ct = m.c_nm.transpose();
-                let r_m = ct * m.z;
-                let s_m = ct * s * m.c_nm;
-                let hph: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)] - var_m[i]);
-                let sd: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)]);
-                a.filt.noise.push(l.t_s, &r_m.into(), &hph, &sd);
-            }
-            (dx, out)
         };
         if let Some(dx) = dx {
             a.feedback_sins(&dx);
         }
         outcome
+    }
+
+    /// The gated update of one group of readings (L.10c)-(L.13), (L.15b),
+    /// and its residuals into the row-noise statistics (L.10d).
+    fn fuse(&mut self, g: &Group) -> (Option<XVec>, LdvOutcome) {
+        // (L.10c): each row's white variance times its correlation factor.
+        let nz = &self.filt.noise;
+        let var_m: [f64; 3] = std::array::from_fn(|i| g.scale * nz.variance(i, g.floor[i]));
+        let r = g.c_nm * Mat3::from_diagonal(&Vec3::from(var_m)) * g.c_nm.transpose();
+        let ct = g.c_nm.transpose();
+        let r_m = ct * g.z;
+        // (L.20) the forward residual relative to the reading, for the
+        // lock-out watch's recovery.
+        self.filt.gate.note_residual((r_m[1] / g.y_mps).abs());
+        let (dx, out, s) = self.filt.update(&g.z, &g.h, &r, g.readings);
+        if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
+            self.last_nis = nis;
+        }
+        if let (Some(s), true) = (s, g.full) {
+            // (L.10d): the rows' residuals and the state part of their
+            // variance, in m axes, feed the noise statistics.
+            let s_m = ct * s * g.c_nm;
+            let hph: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)] - var_m[i]);
+            let sd: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)]);
+            self.filt.noise.push(g.t_s, &r_m.into(), &hph, &sd);
+        }
+        (dx, out)
+    }
+
+    /// Fuse a held reading alone (L.15b): its partner did not come in time.
+    pub(crate) fn fuse_held_alone(&mut self) {
+        let Some(p) = self.held.take() else { return };
+        let c = &self.filt.cfg;
+        let (per, lat2, up2) = (
+            c.readings_per_update,
+            c.nhc_sigma_lat_mps * c.nhc_sigma_lat_mps,
+            c.nhc_sigma_up_mps * c.nhc_sigma_up_mps,
+        );
+        if let (Some(dx), _) = self.fuse(&Group::of(&p.reading, None, per, lat2, up2)) {
+            self.feedback_sins(&dx);
+        }
+    }
+
+    /// At IMU time `t_s`: a held reading that has waited too long is fused alone.
+    pub(crate) fn fuse_stale_held(&mut self, t_s: f64) {
+        if self.held.is_some_and(|p| p.stale_at(t_s)) {
+            self.fuse_held_alone();
+        }
     }
 
     /// Closed-loop feedback of the SINS states (A.4), also recorded for the

@@ -11,7 +11,8 @@
 //! dk at least what the block's forward residuals ask for (a prior can be
 //! the wrong thing to go back to: a bad saved calibration).
 
-/// Update attempts per block: 2 s of readings at 100 Hz.
+/// Update attempts per block: 2 s of updates at 100 Hz ([`GateWatch::new`]
+/// takes the block for another update rate).
 pub const BLOCK: u32 = 200;
 /// Rejected fraction of a block that is a lock-out.
 pub const LOCKOUT_FRACTION: f64 = 0.3;
@@ -19,8 +20,10 @@ pub const LOCKOUT_FRACTION: f64 = 0.3;
 pub const RECOVERY_VEL_SIGMA_MPS: f64 = 0.05;
 
 /// Counts over the current block; the verdict of the last complete one.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GateWatch {
+    /// Update attempts per block.
+    block: u32,
     attempts: u32,
     rejected: u32,
     /// Sum over the block of the forward residual relative to the reading.
@@ -34,7 +37,26 @@ pub struct GateWatch {
     pub locked_out: bool,
 }
 
+impl Default for GateWatch {
+    fn default() -> Self {
+        Self::new(BLOCK)
+    }
+}
+
 impl GateWatch {
+    /// A watch over blocks of `block` update attempts (at least 1).
+    pub fn new(block: u32) -> Self {
+        Self {
+            block: block.max(1),
+            attempts: 0,
+            rejected: 0,
+            rel_sum: 0.0,
+            last_rel_residual: 0.0,
+            last_fraction: 0.0,
+            locked_out: false,
+        }
+    }
+
     /// Note the forward residual of the attempt about to be pushed, relative
     /// to the reading (`|r_fwd| / |y|`).
     pub fn note_residual(&mut self, rel: f64) {
@@ -48,7 +70,7 @@ impl GateWatch {
     pub fn push(&mut self, rejected: bool) -> bool {
         self.attempts += 1;
         self.rejected += u32::from(rejected);
-        if self.attempts < BLOCK {
+        if self.attempts < self.block {
             return false;
         }
         self.last_fraction = f64::from(self.rejected) / f64::from(self.attempts);

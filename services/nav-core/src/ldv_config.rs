@@ -34,6 +34,10 @@ pub struct LdvFilterConfig {
     pub row_noise: RowNoiseConfig,
     /// NIS gate (chi-square, 3 dof); 16.27 = 99.9 %.
     pub gate_nis: f64,
+    /// Moving LDV readings per update, eq. (L.15b): 2 = each update the
+    /// mean of two consecutive readings (50 Hz at a 100 Hz LDV), 1 = every
+    /// reading alone (the paper). The row sigmas above are per reading.
+    pub readings_per_update: u32,
     /// No LDV/NHC update below this speed, m/s.
     pub min_speed_mps: f64,
     /// Zero-velocity update noise when stationary, m/s.
@@ -64,6 +68,7 @@ impl LdvFilterConfig {
         c.imu = ImuSpec::off();
         c.noise = ImuNoise::navigation_grade();
         c.row_noise.enabled = false;
+        c.readings_per_update = 1;
         c.nhc_sigma_lat_mps = 0.02;
         c.nhc_sigma_up_mps = 0.02;
         c.prior.roll_axis = 0.0;
@@ -104,6 +109,7 @@ impl Default for LdvFilterConfig {
             nhc_sigma_up_mps: NHC_FLOOR_MPS,
             row_noise: RowNoiseConfig::default(),
             gate_nis: 16.27,
+            readings_per_update: 2,
             min_speed_mps: 0.5,
             zupt_sigma_mps: 2e-3,
             prior: LdvCalibration {
@@ -171,14 +177,18 @@ pub enum LdvOutcome {
     Late,
     /// Received during alignment: not used.
     Aligning,
+    /// Held for the next reading: the two are fused together in one update,
+    /// eq. (L.15b) (or it alone, if no partner comes in time).
+    Held,
 }
 
 /// Counters, reported by the services.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct LdvCounters {
-    /// LDV/NHC updates applied.
+    /// Readings used in LDV/NHC updates applied (two per update when
+    /// readings are fused in pairs, (L.15b)).
     pub updates: u64,
-    /// Rejected by the gate.
+    /// Readings rejected by the gate.
     pub rejected: u64,
     /// Too slow to use.
     pub slow: u64,

@@ -19,6 +19,14 @@ pub use crate::propagate::PMat;
 /// Covariance of the 8 calibration states.
 pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 
+/// The LDV's nominal reading rate, Hz: the rate of the rows' configured
+/// sigmas and of the row-noise statistics' averages (L.10a)-(L.10e).
+pub const LDV_RATE_HZ: f64 = 100.0;
+
+/// Most IMU epochs propagated as one interval, eq. (L.11p): 20 ms at 200 Hz,
+/// one LDV update's interval at 50 Hz (L.15b).
+pub const MAX_EPOCHS_AT_ONCE: u32 = 4;
+
 pub use crate::ldv_config::{
     between_drives, LdvCounters, LdvFilterConfig, LdvOutcome, BETWEEN_DRIVES_SIGMA, NHC_FLOOR_MPS,
 };
@@ -38,8 +46,9 @@ pub struct LdvFilter {
     /// States in use: all of them, or the paper's 23 when the optional slip
     /// and pitch-compliance states (the last two) are off and so stay zero.
     n_active: usize,
-    /// The first epoch of a propagation pair, waiting: (G, dt).
-    pending: Option<(Gdyn, f64)>,
+    /// Epochs not yet propagated, eq. (L.11p): their composed `G`, total
+    /// interval and number.
+    pending: Option<(Gdyn, f64, u32)>,
     /// Scratch of the covariance propagation.
     work: PropWork,
     /// Measured row noise (L.10a)-(L.10d).
@@ -105,6 +114,7 @@ impl LdvFilter {
             let v = &mut p[(idx::DK, idx::DK)];
             *v = (*v - cfg.imu.dk_consider_var()).max(1e-14);
         }
+        let per_update = f64::from(cfg.readings_per_update.max(1));
         let mut kf = Kf::new(p);
         if cfg.imu.estimate {
             for (i, c) in idx::IMU_SF.zip(cfg.imu.consider) {
@@ -124,20 +134,25 @@ impl LdvFilter {
             },
             pending: None,
             work: PropWork::default(),
+            // (L.15b) the rows' configured sigmas are per reading; an update
+            // of n readings has 1/n of their variance (the same noise
+            // density), n/100 s apart at a 100 Hz LDV.
             noise: RowNoise::new(
                 cfg.row_noise,
                 [
                     cfg.nhc_sigma_lat_mps,
                     cfg.ldv_sigma_floor_mps,
                     cfg.nhc_sigma_up_mps,
-                ],
+                ]
+                .map(|s| s / per_update.sqrt()),
+                LDV_RATE_HZ / per_update,
             ),
             clock: ClockEstimate {
                 delay_s: cfg.timing.delay_prior_s(),
                 rate: 0.0,
                 t_ref_s: 0.0,
             },
-            gate: GateWatch::default(),
+            gate: GateWatch::new(crate::gate_watch::BLOCK / cfg.readings_per_update.max(1)),
             imu: ImuScale::default(),
             coupling: Coupling::zeros(),
         }
@@ -161,32 +176,30 @@ impl LdvFilter {
     }
 
     /// Covariance propagation over one IMU epoch with `g` from
-    /// [`crate::error_model::transition`]. Epochs are propagated in pairs,
-    /// eq. (L.11p): the first of a pair waits (`pending`) until the second
-    /// arrives or until P is needed (an update, [`LdvFilter::covariance`]),
-    /// when it is propagated alone, eq. (L.11''). Either way P equals the
-    /// epoch-by-epoch propagation to rounding (tested). The calibration
-    /// block, and so every calibration sigma, is not touched by propagation.
+    /// [`crate::error_model::transition`]. Epochs are propagated together,
+    /// eq. (L.11p): they wait (`pending`, their transitions composed) until
+    /// [`MAX_EPOCHS_AT_ONCE`] are in or until P is needed (an update,
+    /// [`LdvFilter::flush`]), and are then propagated as one interval by
+    /// (L.11''). P equals the epoch-by-epoch propagation to the trapezoid's
+    /// O(T^3) (tested). The calibration block, and so every calibration
+    /// sigma, is not touched by propagation.
     pub fn propagate(&mut self, g: &Gdyn, dt: f64) {
-        match self.pending.take() {
-            None => self.pending = Some((*g, dt)),
-            Some((g1, dt1)) => {
-                propagate::propagate_pair(
-                    &mut self.kf.p,
-                    (&g1, dt1),
-                    (g, dt),
-                    &self.qc_diag,
-                    self.n_active,
-                    &mut self.work,
-                );
-                self.apply_coupling();
+        let (acc, t, k) = match self.pending.take() {
+            None => (*g, dt, 1),
+            Some((mut acc, t, k)) => {
+                propagate::compose(&mut acc, g);
+                (acc, t + dt, k + 1)
             }
+        };
+        self.pending = Some((acc, t, k));
+        if k >= MAX_EPOCHS_AT_ONCE {
+            self.complete_propagation();
         }
     }
 
-    /// Propagate a waiting epoch now, eq. (L.11'').
+    /// Propagate the waiting epochs now, eq. (L.11p) with (L.11'').
     fn complete_propagation(&mut self) {
-        if let Some((g, dt)) = self.pending.take() {
+        if let Some((g, dt, _)) = self.pending.take() {
             propagate::propagate(
                 &mut self.kf.p,
                 &g,
@@ -206,19 +219,20 @@ impl LdvFilter {
         propagate::propagate_dense(&mut self.kf.p, phi, qd);
     }
 
-    /// Gated Joseph-form update (L.12)-(L.13). Returns the error estimate to
-    /// feed back, the outcome and the innovation covariance `S` (n axes;
-    /// None when singular).
+    /// Gated Joseph-form update (L.12)-(L.13) from `readings` LDV readings
+    /// (their mean, (L.15b)). Returns the error estimate to feed back, the
+    /// outcome and the innovation covariance `S` (n axes; None when singular).
     pub fn update(
         &mut self,
         z: &Vec3,
         h: &HMat,
         r: &Mat3,
+        readings: u64,
     ) -> (Option<XVec>, LdvOutcome, Option<Mat3>) {
         self.complete_propagation();
         match self.gated(z, h, r, self.cfg.gate_nis) {
             Gated::Updated(out) => {
-                self.counters.updates += 1;
+                self.counters.updates += readings;
                 self.gate.push(false);
                 self.apply_cal(&out.dx);
                 (
@@ -228,7 +242,7 @@ impl LdvFilter {
                 )
             }
             Gated::Rejected { nis, s } => {
-                self.counters.rejected += 1;
+                self.counters.rejected += readings;
                 if self.gate.push(true) {
                     self.recover_from_lockout();
                 }
@@ -340,16 +354,16 @@ impl LdvFilter {
     }
 
     /// Full covariance as of the last completed propagation. Reading it
-    /// changes nothing: an epoch that waits for the second of its pair
-    /// (L.11p) is not in it yet, so it may be one IMU epoch old. [`flush`]
-    /// propagates that epoch now.
+    /// changes nothing: epochs that wait to be propagated together (L.11p)
+    /// are not in it yet, so it may be up to [`MAX_EPOCHS_AT_ONCE`] - 1 IMU
+    /// epochs old. [`flush`] propagates them now.
     ///
     /// [`flush`]: LdvFilter::flush
     pub fn covariance(&self) -> &PMat {
         &self.kf.p
     }
 
-    /// Propagate an epoch that waits for its pair now, eq. (L.11''), so that
+    /// Propagate the epochs that wait now, eq. (L.11p), so that
     /// [`LdvFilter::covariance`] is at the latest epoch. This is a choice
     /// of the caller: later results equal those without it only to rounding.
     pub fn flush(&mut self) {

@@ -52,6 +52,7 @@ pub mod lat_trig;
 pub mod ldv_config;
 pub mod ldv_filter;
 pub mod ldv_meas;
+mod ldv_pair;
 pub mod ldv_time;
 pub mod mech;
 pub mod navigator;

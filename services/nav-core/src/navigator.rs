@@ -81,6 +81,12 @@ impl Navigator {
         l.imu
             .check()
             .map_err(|(field, reason)| NavError::Config { field, reason })?;
+        if !(1..=2).contains(&l.readings_per_update) {
+            return Err(NavError::Config {
+                field: "ldv.readings_per_update",
+                reason: format!("must be 1 or 2, got {}", l.readings_per_update),
+            });
+        }
         if !l.prior.is_finite() {
             return Err(NavError::Config {
                 field: "ldv.prior",
@@ -138,6 +144,7 @@ impl Navigator {
                     lat_lp: LowPasses::new(),
                     fwd_lp: LowPasses::new(),
                     fwd_in: LowPasses::new(),
+                    held: None,
                 });
                 self.queue = [None; QUEUE];
             }
@@ -222,6 +229,8 @@ impl Navigator {
                 velocity: a.velocity,
             });
         }
+        // (L.15b) a reading whose partner has not come.
+        a.fuse_stale_held(a.sd.state().t_s);
     }
 
     /// Push one LDV reading.
@@ -278,17 +287,17 @@ impl Navigator {
     }
 
     /// The full covariance (None during alignment), as of the last
-    /// completed propagation: at most one IMU epoch old while an epoch waits
-    /// for the second of its pair ([`LdvFilter::propagate`]). Reading it
+    /// completed propagation: up to three IMU epochs old while epochs wait
+    /// to be propagated together ([`LdvFilter::propagate`]). Reading it
     /// never changes later results; [`Navigator::flush_covariance`] brings it
     /// to the latest epoch.
     pub fn covariance(&self) -> Option<&crate::ldv_filter::PMat> {
         self.aided.as_ref().map(|a| a.filt.covariance())
     }
 
-    /// Propagate a covariance epoch that waits for its pair now
-    /// ([`LdvFilter::flush`]); later results then equal those without it
-    /// only to rounding.
+    /// Propagate the covariance epochs that wait now
+    /// ([`LdvFilter::flush`]); later results then differ from those without
+    /// it by the discretisation's O(T^3) only (L.11p).
     pub fn flush_covariance(&mut self) {
         if let Some(a) = self.aided.as_mut() {
             a.filt.flush();

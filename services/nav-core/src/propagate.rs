@@ -31,12 +31,10 @@ pub type PMat = SMatrix<f64, N, N>;
 /// neither allocates nor zeroes (every element is overwritten before it is read).
 #[derive(Debug, Clone)]
 pub struct PropWork {
-    /// `Y^T` of eq. (L.11'') and (L.11p) (leading rows in use).
+    /// `Y^T` of eq. (L.11'') (leading rows in use).
     yt: SMatrix<f64, N, D>,
-    /// `(Y[:, 0..15] G^T)^T` (plus a pair's `c2 G2 Qc G2^T`).
+    /// `(Y[:, 0..15] G^T)^T`.
     ygt: SMatrix<f64, D, D>,
-    /// A pair's `c2 G2 Qc`.
-    t: Gdyn,
     /// `(B P)^T` of (L.22), [`couple`].
     bp_t: SMatrix<f64, N, 6>,
 }
@@ -46,7 +44,6 @@ impl Default for PropWork {
         Self {
             yt: SMatrix::zeros(),
             ygt: SMatrix::zeros(),
-            t: Gdyn::zeros(),
             bp_t: SMatrix::zeros(),
         }
     }
@@ -65,84 +62,49 @@ pub fn propagate(
     n: usize,
     w: &mut PropWork,
 ) {
-    apply_n(p, g, 0.5 * dt, None, dt, qc_diag, n, w);
+    apply_n(p, g, dt, qc_diag, n, w);
 }
 
-/// Two epochs at once, eq. (L.11p): the same P as [`propagate`] over `g1`,
-/// `dt1` then over `g2`, `dt2` (to rounding), for one `Y` product instead of
-/// two. With `Phi12 = Phi2 Phi1 = I + [G12; 0]`, `G12 = G1 + G2 + G2[:, 0..9] G1`,
-/// and the trapezoidal `Qd_k = (Qc + Phi_k Qc Phi_k^T) dt_k / 2` (F.9):
-/// ```text
-/// Phi2 (Phi1 P Phi1^T + Qd1) Phi2^T + Qd2
-///   = Phi12 (P + c1 Qc) Phi12^T + c2 Phi2 Qc Phi2^T + c3 Qc,
-///     c1 = dt1 / 2, c2 = (dt1 + dt2) / 2, c3 = dt2 / 2.
-/// ```
-pub fn propagate_pair(
-    p: &mut PMat,
-    (g1, dt1): (&Gdyn, f64),
-    (g2, dt2): (&Gdyn, f64),
-    qc_diag: &SVector<f64, S>,
-    n: usize,
-    w: &mut PropWork,
-) {
-    // G12 = G1 + G2 + G2[:, 0..9] G1 (B = G1: rows stride 1, columns stride D).
-    let mut g12 = g1 + g2;
+/// Epochs propagated at once, eq. (L.11p): `acc <- g + acc + g[:, 0..9] acc`,
+/// so that `I + [acc; 0]` becomes `Phi_g (I + [acc; 0])` (the epoch `g`
+/// after those already in `acc`). [`propagate`] with the product and the
+/// epochs' total interval then applies them all with one `Y` product.
+pub fn compose(acc: &mut Gdyn, g: &Gdyn) {
+    let mut out = *acc + g;
+    // out += g[:, 0..9] acc (B = acc: rows stride 1, columns stride D).
     gemm_acc(
         D,
         D,
         S,
         1.0,
-        g2.as_slice(),
+        g.as_slice(),
         D,
-        g1.as_slice(),
+        acc.as_slice(),
         1,
         D,
-        g12.as_mut_slice(),
+        out.as_mut_slice(),
         D,
     );
-    apply_n(
-        p,
-        &g12,
-        0.5 * dt1,
-        Some((g2, 0.5 * (dt1 + dt2))),
-        dt1 + dt2,
-        qc_diag,
-        n,
-        w,
-    );
+    *acc = out;
 }
 
-/// `P <- P + Y + Y^T + Y[:, 0..15] G^T + q_dt Qc`, `Y = G P[0..15, :] + c_y G Qc`:
-/// the kernel of (L.11'') and (L.11p); for a pair, `extra = (G2, c2)` adds
-/// `c2 (G2 Qc + Qc G2^T + G2 Qc G2^T)`.
-/// [`apply`] for `n` leading states in use: the paper's 23 (the optional
-/// states off) or all `N`, each compiled with its bound known.
-#[allow(clippy::too_many_arguments)]
-fn apply_n(
-    p: &mut PMat,
-    g: &Gdyn,
-    c_y: f64,
-    extra: Option<(&Gdyn, f64)>,
-    q_dt: f64,
-    qc_diag: &SVector<f64, S>,
-    n: usize,
-    w: &mut PropWork,
-) {
+/// `P <- P + Y + Y^T + Y[:, 0..15] G^T + dt Qc`, `Y = G P[0..15, :] + (dt/2) G Qc`,
+/// the kernel of (L.11'') and (L.11p), for `n` leading states in use: the
+/// paper's 23 (the optional states off) or all `N`, each compiled with its
+/// bound known.
+fn apply_n(p: &mut PMat, g: &Gdyn, dt: f64, qc_diag: &SVector<f64, S>, n: usize, w: &mut PropWork) {
     if n == idx::SLIP {
-        apply::<{ idx::SLIP }>(p, g, c_y, extra, q_dt, qc_diag, w);
+        apply::<{ idx::SLIP }>(p, g, dt, qc_diag, w);
     } else {
         assert_eq!(n, N, "leading states: {} or {N}", idx::SLIP);
-        apply::<N>(p, g, c_y, extra, q_dt, qc_diag, w);
+        apply::<N>(p, g, dt, qc_diag, w);
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 fn apply<const NA: usize>(
     p: &mut PMat,
     g: &Gdyn,
-    c_y: f64,
-    extra: Option<(&Gdyn, f64)>,
-    q_dt: f64,
+    dt: f64,
     qc_diag: &SVector<f64, S>,
     w: &mut PropWork,
 ) {
@@ -163,8 +125,8 @@ fn apply<const NA: usize>(
         w.yt.as_mut_slice(),
         N,
     );
-    // Y[:, 0..15] += c_y G Qc: Yt[k, i] += c_y qc_k G[i, k].
-    add_scaled_rows(w.yt.as_mut_slice(), g, qc_diag, c_y);
+    // Y[:, 0..15] += (dt/2) G Qc: Yt[k, i] += (dt/2) qc_k G[i, k].
+    add_scaled_rows(w.yt.as_mut_slice(), g, qc_diag, 0.5 * dt);
     // (Y[:, 0..15] G^T)^T = G Yt[0..15, :] (B = Yt: rows stride 1, columns stride N).
     gemm_into(
         D,
@@ -179,37 +141,14 @@ fn apply<const NA: usize>(
         w.ygt.as_mut_slice(),
         D,
     );
-    if let Some((g2, c2)) = extra {
-        // T = c2 G2 Qc; (Y G^T)^T += G2 T^T (B = T^T: B[(k, i)] = T[i, k]); Y += T.
-        for_scaled_columns(g2, qc_diag, c2, w.t.as_mut_slice(), |t, x| *t = x);
-        gemm_acc(
-            D,
-            S,
-            D,
-            1.0,
-            g2.as_slice(),
-            D,
-            w.t.as_slice(),
-            D,
-            1,
-            w.ygt.as_mut_slice(),
-            D,
-        );
-        let (yt, t) = (w.yt.as_mut_slice(), w.t.as_slice());
-        for i in 0..D {
-            for k in 0..S {
-                yt[k + i * N] += t[i + k * D];
-            }
-        }
-    }
     let (ps, yt, gy) = (p.as_mut_slice(), w.yt.as_slice(), w.ygt.as_slice());
-    // Top-left N_DYN block: P + Y + Y^T + Y G^T + Qc q_dt, upper triangle
+    // Top-left N_DYN block: P + Y + Y^T + Y G^T + Qc dt, upper triangle
     // computed and mirrored (Y[i, j] = Yt[j, i]; (Y G^T)[i, j] = gy[j, i]).
     for j in 0..D {
         for i in 0..=j {
             let mut d = (yt[j + i * N] + yt[i + j * N]) + gy[j + i * D];
             if i == j {
-                d += qc_diag[i] * q_dt;
+                d += qc_diag[i] * dt;
             }
             let v = ps[i + j * N] + d;
             ps[i + j * N] = v;
@@ -227,9 +166,9 @@ fn apply<const NA: usize>(
             ps[i + j * N] = ps[j + i * N];
         }
     }
-    // Bias diagonal: Qc q_dt (Y does not reach the bias-bias block).
+    // Bias diagonal: Qc dt (Y does not reach the bias-bias block).
     for j in D..S {
-        ps[j + j * N] += qc_diag[j] * q_dt;
+        ps[j + j * N] += qc_diag[j] * dt;
     }
 }
 
@@ -299,26 +238,6 @@ fn add_scaled_rows(yt: &mut [f64], g: &Gdyn, qc_diag: &SVector<f64, S>, c: f64) 
     for (i, col) in yt.chunks_exact_mut(N).take(D).enumerate() {
         for (k, y) in col[..S].iter_mut().enumerate() {
             *y += gs[i + k * D] * (c * qc_diag[k]);
-        }
-    }
-}
-
-/// `op(out[i, j], c qc_j G[i, j])` over the first 15 columns of `out` (N_DYN rows).
-fn for_scaled_columns(
-    g: &Gdyn,
-    qc_diag: &SVector<f64, S>,
-    c: f64,
-    out: &mut [f64],
-    op: impl Fn(&mut f64, f64),
-) {
-    for ((oc, gc), q) in out
-        .chunks_exact_mut(D)
-        .zip(g.as_slice().chunks_exact(D))
-        .zip(qc_diag.iter())
-    {
-        let s = c * q;
-        for (o, g) in oc.iter_mut().zip(gc) {
-            op(o, g * s);
         }
     }
 }

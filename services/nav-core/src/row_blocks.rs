@@ -57,11 +57,12 @@ impl Blocks {
         r: &[f64; 3],
         hph: &[f64; 3],
         floor: &[f64; 3],
+        rate_hz: f64,
     ) {
         // A NaN start (no block yet) also opens a block.
         let inside = (t_s - self.acc_t0) < self.len_s;
         if gap || !inside {
-            self.close(floor);
+            self.close(floor, rate_hz);
             self.acc_t0 = t_s;
         }
         for i in 0..3 {
@@ -73,14 +74,14 @@ impl Blocks {
     }
 
     /// A block ends: its batch mean feeds (L.10b). Blocks with fewer than
-    /// half the samples of a full one at 100 Hz (cut by a gap) are dropped;
+    /// half the samples of a full one at `rate_hz` (cut by a gap) are dropped;
     /// so is, per row, a block whose state part `n h` exceeds both the row's
     /// configured variance `floor` and the noise part measured so far
     /// (L.10e).
     #[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
-    fn close(&mut self, floor: &[f64; 3]) {
+    fn close(&mut self, floor: &[f64; 3], rate_hz: f64) {
         let n = f64::from(self.acc_n);
-        if n >= 0.5 * self.len_s * 100.0 {
+        if n >= 0.5 * self.len_s * rate_hz {
             let b = 1.0 / (self.window_s / self.len_s).max(1.0);
             for i in 0..3 {
                 let m = self.acc_r[i] / n;

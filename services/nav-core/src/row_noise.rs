@@ -104,13 +104,17 @@ pub struct RowNoise {
     /// EWMA of the variance the filter used, `S - hph`, per row.
     r_used: [f64; 3],
     scales: [Blocks; 2],
+    /// Updates per second the averages are counted in.
+    rate_hz: f64,
     last_t: f64,
     seen: u64,
 }
 
 impl RowNoise {
-    /// New, with the configured white sigmas of the rows (lateral, forward, vertical).
-    pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3]) -> Self {
+    /// New, with the configured white sigmas of the rows (lateral, forward,
+    /// vertical) of one update, at `rate_hz` updates per second (100 for
+    /// every reading of a 100 Hz LDV, 50 for pairs (L.15b)).
+    pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3], rate_hz: f64) -> Self {
         let floor = sigma.map(|s| s * s);
         let f = cfg.prior_factor_nhc;
         let prior = [f, 1.0, f];
@@ -131,6 +135,7 @@ impl RowNoise {
                     cfg.prior_blocks,
                 ),
             ],
+            rate_hz,
             last_t: f64::NAN,
             seen: 0,
         }
@@ -184,7 +189,7 @@ impl RowNoise {
             let lim = 3.0 * s[i].sqrt();
             r[i].clamp(-lim, lim)
         });
-        let a = 1.0 / (self.cfg.window_s * 100.0).max(1.0);
+        let a = 1.0 / (self.cfg.window_s * self.rate_hz).max(1.0);
         let w = if self.seen == 0 { 1.0 } else { a };
         for i in 0..3 {
             // (L.10e) the white variance only from residuals whose state
@@ -202,7 +207,7 @@ impl RowNoise {
         let gap = (t_s - self.last_t).is_nan() || t_s - self.last_t > 0.2;
         let floor = self.floor;
         for b in &mut self.scales {
-            b.push(t_s, gap, &rc, hph, &floor);
+            b.push(t_s, gap, &rc, hph, &floor, self.rate_hz);
         }
         self.last_t = t_s;
         self.seen += 1;
@@ -242,6 +247,7 @@ mod tests {
                 ..Default::default()
             },
             [0.001; 3],
+            100.0,
         );
         let dt = 0.01;
         let rho: f64 = if tau > 0.0 { (-dt / tau).exp() } else { 0.0 };
@@ -279,7 +285,7 @@ mod tests {
     fn residuals_dominated_by_the_state_part_are_left_out() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let floor = 0.012;
-        let mut rn = RowNoise::new(RowNoiseConfig::default(), [floor; 3]);
+        let mut rn = RowNoise::new(RowNoiseConfig::default(), [floor; 3], 100.0);
         let mut t = 0.0;
         let mut push = |rn: &mut RowNoise, sigma: f64, hph: f64| {
             let g: f64 = StandardNormal.sample(&mut rng);
@@ -313,7 +319,7 @@ mod tests {
     #[test]
     fn the_prior_factor_joins_the_first_blocks_and_fades() {
         let cfg = RowNoiseConfig::default();
-        let mut rn = RowNoise::new(cfg, [0.012, 0.002, 0.012]);
+        let mut rn = RowNoise::new(cfg, [0.012, 0.002, 0.012], 100.0);
         assert_eq!([rn.factor(0), rn.factor(1), rn.factor(2)], [1.0; 3]);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let mut k = 0u32;
@@ -353,6 +359,7 @@ mod tests {
                 ..Default::default()
             },
             [0.02; 3],
+            100.0,
         );
         assert_eq!(rn.variance(0, 4e-4), 4e-4);
         assert_eq!(rn.factor(2), 1.0);

@@ -175,8 +175,38 @@ fn queued_ldv_samples_are_used_in_time_order() {
     );
     nav.push_imu(&rec.imu[k + 1]).unwrap();
     let st = nav.state();
-    assert_eq!(st.counters.updates, before + 3);
     assert!((st.velocity.t_s - (t + 0.0073)).abs() < 1e-9);
+    // (L.15b) the first two were fused as a pair; the third waits for a
+    // partner, and when none comes within MAX_HOLD_S (40 ms) it is fused
+    // alone.
+    assert_eq!(st.counters.updates, before + 2);
+    let outcomes: Vec<_> = std::iter::from_fn(|| nav.take_processed())
+        .map(|p| p.outcome)
+        .collect();
+    assert!(
+        matches!(
+            outcomes[..],
+            [
+                nav_core::ldv_filter::LdvOutcome::Held,
+                nav_core::ldv_filter::LdvOutcome::Updated { .. },
+                nav_core::ldv_filter::LdvOutcome::Held
+            ]
+        ),
+        "{outcomes:?}"
+    );
+    for s in &rec.imu[k + 2..k + 8] {
+        nav.push_imu(s).unwrap();
+    }
+    assert_eq!(
+        nav.state().counters.updates,
+        before + 2,
+        "still held 30 ms on"
+    );
+    for s in &rec.imu[k + 8..k + 11] {
+        nav.push_imu(s).unwrap();
+    }
+    let st = nav.state();
+    assert_eq!(st.counters.updates, before + 3, "{:?}", st.counters);
     assert_eq!(st.counters.late, 0);
 }
 

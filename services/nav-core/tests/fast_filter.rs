@@ -1,8 +1,9 @@
 //! The optimised filter equals the plain dense one: the structured
-//! discretisation and propagation (eq. (F.8'), (L.11''), in pairs (L.11p)) and the O(N^2 M)
+//! discretisation and propagation (eq. (F.8'), (L.11''), epochs together (L.11p)) and the O(N^2 M)
 //! Joseph update (K.4v) give the same matrices as the dense reference
 //! implementations, kept for this test, within 1e-9 relative over a
-//! simulated drive (measured: far smaller; printed).
+//! simulated drive (measured: far smaller; printed), the epochs propagated
+//! together within 1e-8 (the discretisation over 20 ms instead of 5 ms).
 use nalgebra::{SMatrix, SVector};
 use nav_core::error_model::{self, ImuNoise, Mat15};
 use nav_core::idx;
@@ -47,10 +48,11 @@ fn structured_propagation_matches_dense_over_a_drive() {
     }
     let mut dense = LdvFilter::new(&p15, LdvFilterConfig::default());
     // Flushed every epoch: each epoch propagated alone (L.11''); every
-    // 101st: epochs in pairs (L.11p), a lone one before each odd flush.
+    // 101st: epochs propagated together (L.11p), up to 4 at once.
     let mut single = dense.clone();
     let mut paired = dense.clone();
     let (mut worst_phi, mut worst_single, mut worst_paired) = (0.0f64, 0.0f64, 0.0f64);
+    let mut worst_diag = [0.0f64; idx::N];
     for (k, inc) in rec.imu.iter().enumerate() {
         let s = *sd.state();
         sd.update(inc);
@@ -75,14 +77,26 @@ fn structured_propagation_matches_dense_over_a_drive() {
             let p = paired.covariance();
             assert_eq!(*p, p.transpose(), "epoch {k}: not exactly symmetric");
             worst_paired = worst_paired.max(rel(p, &p_dense));
+            for i in 0..idx::N {
+                let d = (p[(i, i)] - p_dense[(i, i)]).abs() / p_dense[(i, i)].max(1e-300);
+                worst_diag[i] = worst_diag[i].max(d);
+            }
         }
     }
     println!(
-        "{} epochs: worst relative difference Phi {worst_phi:.1e}; P epoch by epoch {worst_single:.1e}, in pairs {worst_paired:.1e}",
+        "{} epochs: worst relative difference Phi {worst_phi:.1e}; P epoch by epoch {worst_single:.1e}, together {worst_paired:.1e}",
         rec.imu.len()
     );
+    println!(
+        "worst relative difference of each variance, together: {:?}",
+        worst_diag.map(|x| format!("{x:.1e}"))
+    );
     assert!(worst_phi < 1e-12);
-    assert!(worst_single < 1e-9 && worst_paired < 1e-9);
+    // Epochs together differ by the trapezoid over the longer interval
+    // (O(T^3) in the noise-driven growth of velocity and position), not
+    // by rounding: measured 2.1e-9 in the vertical velocity's variance.
+    assert!(worst_single < 1e-9 && worst_paired < 1e-8);
+    assert!(worst_diag.iter().all(|&d| d < 1e-8));
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS]`
-//! (`nhc`: the NHC rows' white sigma and floor, for probing (L.10c); default the model's).
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [per 1|2]`
+//! (`nhc`: the NHC rows' white sigma and floor, for probing (L.10c); `per`: readings per update,
+//! (L.15b); default the model's).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -29,6 +30,9 @@ fn main() {
     if let Ok(s) = get("nhc", "").parse::<f64>() {
         base.nhc_sigma_lat_mps = s;
         base.nhc_sigma_up_mps = s;
+    }
+    if let Ok(n) = get("per", "").parse::<u32>() {
+        base.readings_per_update = n;
     }
     if get("spec", "default") == "nodrift" {
         nav_core::spec::SensorSpec::no_drift()
