@@ -77,14 +77,21 @@ fn whole_pipeline_on_a_short_drive() {
         "velocity {} vs {after} readings",
         n[3]
     );
-    let updated = log
-        .records
-        .iter()
-        .filter(|r| matches!(r, Record::Velocity(v) if v.flags & velocity_flags::UPDATED != 0))
-        .count();
+    // (L.15b) the default model fuses readings in pairs: the first of a
+    // pair is HELD, the second says how the update went.
+    let flagged = |f: u32| {
+        log.records
+            .iter()
+            .filter(|r| matches!(r, Record::Velocity(v) if v.flags & f != 0))
+            .count()
+    };
+    let (updated, held) = (
+        flagged(velocity_flags::UPDATED),
+        flagged(velocity_flags::HELD),
+    );
     assert!(
-        updated as f64 > 0.8 * n[3] as f64,
-        "{updated} updates of {}",
+        (updated + held) as f64 > 0.8 * n[3] as f64 && updated as f64 > 0.4 * n[3] as f64,
+        "{updated} updated and {held} held of {}",
         n[3]
     );
 

@@ -19,10 +19,6 @@ pub use crate::propagate::PMat;
 /// Covariance of the 8 calibration states.
 pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 
-/// The LDV's nominal reading rate, Hz: the rate of the rows' configured
-/// sigmas and of the row-noise statistics' averages (L.10a)-(L.10e).
-pub const LDV_RATE_HZ: f64 = 100.0;
-
 /// Most IMU epochs propagated as one interval, eq. (L.11p): 20 ms at 200 Hz,
 /// one LDV update's interval at 50 Hz (L.15b).
 pub const MAX_EPOCHS_AT_ONCE: u32 = 4;
@@ -135,8 +131,7 @@ impl LdvFilter {
             pending: None,
             work: PropWork::default(),
             // (L.15b) the rows' configured sigmas are per reading; an update
-            // of n readings has 1/n of their variance (the same noise
-            // density), n/100 s apart at a 100 Hz LDV.
+            // of n readings has 1/n of their variance (the same noise density).
             noise: RowNoise::new(
                 cfg.row_noise,
                 [
@@ -145,7 +140,6 @@ impl LdvFilter {
                     cfg.nhc_sigma_up_mps,
                 ]
                 .map(|s| s / per_update.sqrt()),
-                LDV_RATE_HZ / per_update,
             ),
             clock: ClockEstimate {
                 delay_s: cfg.timing.delay_prior_s(),

@@ -18,6 +18,8 @@ pub(crate) struct Blocks {
     acc_h: [f64; 3],
     acc_n: u32,
     acc_t0: f64,
+    /// Time of the block's last sample.
+    acc_t1: f64,
     /// Blocks closed (full enough).
     blocks: u64,
     /// Blocks that entered each row's averages, the prior's included (L.10e).
@@ -45,6 +47,7 @@ impl Blocks {
             acc_h: [0.0; 3],
             acc_n: 0,
             acc_t0: f64::NAN,
+            acc_t1: f64::NAN,
             blocks: 0,
             used: [u64::from(prior_blocks); 3],
         }
@@ -57,12 +60,11 @@ impl Blocks {
         r: &[f64; 3],
         hph: &[f64; 3],
         floor: &[f64; 3],
-        rate_hz: f64,
     ) {
         // A NaN start (no block yet) also opens a block.
         let inside = (t_s - self.acc_t0) < self.len_s;
         if gap || !inside {
-            self.close(floor, rate_hz);
+            self.close(floor);
             self.acc_t0 = t_s;
         }
         for i in 0..3 {
@@ -71,17 +73,18 @@ impl Blocks {
             self.acc_h[i] += hph[i];
         }
         self.acc_n += 1;
+        self.acc_t1 = t_s;
     }
 
-    /// A block ends: its batch mean feeds (L.10b). Blocks with fewer than
-    /// half the samples of a full one at `rate_hz` (cut by a gap) are dropped;
+    /// A block ends: its batch mean feeds (L.10b). Blocks whose samples span
+    /// less than half the block (cut by a gap) are dropped;
     /// so is, per row, a block whose state part `n h` exceeds both the row's
     /// configured variance `floor` and the noise part measured so far
     /// (L.10e).
     #[allow(clippy::needless_range_loop)] // i indexes several parallel arrays
-    fn close(&mut self, floor: &[f64; 3], rate_hz: f64) {
+    fn close(&mut self, floor: &[f64; 3]) {
         let n = f64::from(self.acc_n);
-        if n >= 0.5 * self.len_s * rate_hz {
+        if self.acc_n >= 2 && self.acc_t1 - self.acc_t0 >= 0.5 * self.len_s {
             let b = 1.0 / (self.window_s / self.len_s).max(1.0);
             for i in 0..3 {
                 let m = self.acc_r[i] / n;

@@ -104,17 +104,15 @@ pub struct RowNoise {
     /// EWMA of the variance the filter used, `S - hph`, per row.
     r_used: [f64; 3],
     scales: [Blocks; 2],
-    /// Updates per second the averages are counted in.
-    rate_hz: f64,
     last_t: f64,
     seen: u64,
 }
 
 impl RowNoise {
     /// New, with the configured white sigmas of the rows (lateral, forward,
-    /// vertical) of one update, at `rate_hz` updates per second (100 for
-    /// every reading of a 100 Hz LDV, 50 for pairs (L.15b)).
-    pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3], rate_hz: f64) -> Self {
+    /// vertical) of one update (one reading, or the mean of two (L.15b)).
+    /// The averages run over time, not counts: the same at any update rate.
+    pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3]) -> Self {
         let floor = sigma.map(|s| s * s);
         let f = cfg.prior_factor_nhc;
         let prior = [f, 1.0, f];
@@ -135,7 +133,6 @@ impl RowNoise {
                     cfg.prior_blocks,
                 ),
             ],
-            rate_hz,
             last_t: f64::NAN,
             seen: 0,
         }
@@ -189,7 +186,15 @@ impl RowNoise {
             let lim = 3.0 * s[i].sqrt();
             r[i].clamp(-lim, lim)
         });
-        let a = 1.0 / (self.cfg.window_s * self.rate_hz).max(1.0);
+        // The weight of one update in an average over `window_s`: its
+        // interval (at most a gap's 0.2 s; a nominal 10 ms for the first).
+        let dt = t_s - self.last_t;
+        let dt = if dt.is_finite() {
+            dt.clamp(0.0, 0.2)
+        } else {
+            0.01
+        };
+        let a = (dt / self.cfg.window_s).min(1.0);
         let w = if self.seen == 0 { 1.0 } else { a };
         for i in 0..3 {
             // (L.10e) the white variance only from residuals whose state
@@ -207,7 +212,7 @@ impl RowNoise {
         let gap = (t_s - self.last_t).is_nan() || t_s - self.last_t > 0.2;
         let floor = self.floor;
         for b in &mut self.scales {
-            b.push(t_s, gap, &rc, hph, &floor, self.rate_hz);
+            b.push(t_s, gap, &rc, hph, &floor);
         }
         self.last_t = t_s;
         self.seen += 1;
@@ -247,7 +252,6 @@ mod tests {
                 ..Default::default()
             },
             [0.001; 3],
-            100.0,
         );
         let dt = 0.01;
         let rho: f64 = if tau > 0.0 { (-dt / tau).exp() } else { 0.0 };
@@ -276,6 +280,46 @@ mod tests {
         }
     }
 
+    /// (L.15b): the same Gauss-Markov residuals fused one by one at 100 Hz
+    /// and as means of pairs at 50 Hz give the same noise power per second,
+    /// `W F dt`: the pairs' white variance drops, their factor halves.
+    #[test]
+    fn pairs_at_50_hz_measure_the_same_noise_density_as_readings_at_100() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let cfg = RowNoiseConfig {
+            window_s: 2000.0,
+            block_s: 10.0,
+            long_block_s: 20.0,
+            long_window_s: 4000.0,
+            ..Default::default()
+        };
+        let (mut one, mut two) = (
+            RowNoise::new(cfg, [0.001; 3]),
+            RowNoise::new(cfg, [0.001; 3]),
+        );
+        let rho: f64 = (-0.01f64 / 0.05).exp();
+        let (mut x, mut prev) = (0.0, 0.0);
+        for k in 0..400_000u32 {
+            let g: f64 = StandardNormal.sample(&mut rng);
+            x = rho * x + (1.0 - rho * rho).sqrt() * 0.02 * g;
+            let t = f64::from(k) * 0.01;
+            one.push(t, &[x; 3], &[0.0; 3], &[1.0; 3]);
+            if k % 2 == 1 {
+                let m = 0.5 * (prev + x);
+                two.push(t, &[m; 3], &[0.0; 3], &[1.0; 3]);
+            }
+            prev = x;
+        }
+        let density = |rn: &RowNoise, dt: f64| rn.variance(0, 0.0) * dt;
+        let (d1, d2) = (density(&one, 0.01), density(&two, 0.02));
+        let (f1, f2) = (one.report().factor[0], two.report().factor[0]);
+        println!(
+            "W F dt: {d1:.3e} at 100 Hz (factor {f1:.2}), {d2:.3e} in pairs at 50 Hz ({f2:.2})"
+        );
+        assert!((d2 / d1 - 1.0).abs() < 0.1, "density {d1:e} vs {d2:e}");
+        assert!(f2 < 0.7 * f1, "factors {f1} at 100 Hz, {f2} at 50 Hz");
+    }
+
     /// (L.10e): residuals whose state part dwarfs the noise (the first
     /// seconds of driving, the calibration still at its prior) must not
     /// enter the noise statistics: `r^2 - hph` of them is mostly negative,
@@ -285,7 +329,7 @@ mod tests {
     fn residuals_dominated_by_the_state_part_are_left_out() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let floor = 0.012;
-        let mut rn = RowNoise::new(RowNoiseConfig::default(), [floor; 3], 100.0);
+        let mut rn = RowNoise::new(RowNoiseConfig::default(), [floor; 3]);
         let mut t = 0.0;
         let mut push = |rn: &mut RowNoise, sigma: f64, hph: f64| {
             let g: f64 = StandardNormal.sample(&mut rng);
@@ -319,7 +363,7 @@ mod tests {
     #[test]
     fn the_prior_factor_joins_the_first_blocks_and_fades() {
         let cfg = RowNoiseConfig::default();
-        let mut rn = RowNoise::new(cfg, [0.012, 0.002, 0.012], 100.0);
+        let mut rn = RowNoise::new(cfg, [0.012, 0.002, 0.012]);
         assert_eq!([rn.factor(0), rn.factor(1), rn.factor(2)], [1.0; 3]);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let mut k = 0u32;
@@ -359,7 +403,6 @@ mod tests {
                 ..Default::default()
             },
             [0.02; 3],
-            100.0,
         );
         assert_eq!(rn.variance(0, 4e-4), 4e-4);
         assert_eq!(rn.factor(2), 1.0);
