@@ -20,7 +20,9 @@ pub mod velocity_flags {
     /// Below the minimum speed for an update.
     pub const LOW_SPEED: u32 = 1 << 5;
     /// Held for the next reading: the two are fused in one update
-    /// (docs/ldv-filter.md (L.15b)); that one's flags say how it went.
+    /// (docs/ldv-filter.md (L.15b)), and that one's flags say how it went;
+    /// if no partner comes in 40 ms it is fused alone (counted in the
+    /// status's updates or gated only).
     pub const HELD: u32 = 1 << 6;
 }
 

@@ -133,12 +133,10 @@ impl Aided {
         // The settings used below (not the whole configuration: it holds a
         // prior covariance and would be copied per reading).
         let c = &a.filt.cfg;
-        let (meas, frac, floor, nhc_lat, nhc_up, min_speed, zupt_sigma) = (
+        let (meas, frac, floor, min_speed, zupt_sigma) = (
             c.meas,
             c.ldv_sigma_frac,
             c.ldv_sigma_floor_mps,
-            c.nhc_sigma_lat_mps,
-            c.nhc_sigma_up_mps,
             c.min_speed_mps,
             c.zupt_sigma_mps,
         );
@@ -240,20 +238,18 @@ impl Aided {
                 y_mps: y,
                 var_fwd: sig_fwd * sig_fwd,
             };
-            let per = a.filt.cfg.readings_per_update;
-            let (lat2, up2) = (nhc_lat * nhc_lat, nhc_up * nhc_up);
             match a.held.take() {
                 // (L.15b) the second of a pair (a held reading this one
                 // could not join was fused alone above).
-                Some(p) => a.fuse(&Group::of(&p.reading, Some(&one), per, lat2, up2)),
-                None if per > 1 => {
+                Some(p) => a.fuse(&a.group(&p.reading, Some(&one))),
+                None if a.filt.cfg.readings_per_update > 1 => {
                     a.held = Some(Held {
                         reading: one,
                         at_s: cur.t_s,
                     });
                     (None, LdvOutcome::Held)
                 }
-                None => a.fuse(&Group::of(&one, None, per, lat2, up2)),
+                None => a.fuse(&a.group(&one, None)),
             }
         };
         if let Some(dx) = dx {
@@ -289,16 +285,24 @@ impl Aided {
         (dx, out)
     }
 
-    /// Fuse a held reading alone (L.15b): its partner did not come in time.
-    pub(crate) fn fuse_held_alone(&mut self) {
-        let Some(p) = self.held.take() else { return };
+    /// The update's measurement from one or two readings with the
+    /// configured NHC rows, eq. (L.15b).
+    fn group(&self, first: &Reading, second: Option<&Reading>) -> Group {
         let c = &self.filt.cfg;
-        let (per, lat2, up2) = (
+        Group::of(
+            first,
+            second,
             c.readings_per_update,
             c.nhc_sigma_lat_mps * c.nhc_sigma_lat_mps,
             c.nhc_sigma_up_mps * c.nhc_sigma_up_mps,
-        );
-        if let (Some(dx), _) = self.fuse(&Group::of(&p.reading, None, per, lat2, up2)) {
+        )
+    }
+
+    /// Fuse a held reading alone (L.15b): its partner did not come in time.
+    /// Its outcome is in the counters only (it was reported `Held`).
+    pub(crate) fn fuse_held_alone(&mut self) {
+        let Some(p) = self.held.take() else { return };
+        if let (Some(dx), _) = self.fuse(&self.group(&p.reading, None)) {
             self.feedback_sins(&dx);
         }
     }
