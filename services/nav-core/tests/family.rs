@@ -9,8 +9,7 @@
 //! inside 4 sigma, at most 1 % of (quantity, run) pairs outside 3 sigma, no
 //! converged flag on an error beyond 4 sigma, no quantity over-confident on
 //! average (mean (err/sigma)^2 at most 1.5), no dk bias (mean err/sigma under
-//! 0.3), at most 2 % of readings gated; the vertical lever arms' slight
-//! over-confidence is the open gap, guarded at its measured level. Drives:
+//! 0.3), at most 2 % of readings gated. Drives:
 //! 5 min static + 15 min of driving (the 40-minute version is the `family`
 //! example, figures in the docs).
 use nav_core::ldv_filter::LdvFilterConfig;
@@ -58,16 +57,13 @@ fn realistic_model_is_right_and_honest_across_the_family() {
     // 1 % of the pairs outside 3 sigma, gated fraction), then the mean
     // (err/sigma)^2 of each quantity at most 1.5 (not over-confident).
     let mut bad = v.bad.clone();
-    // l_bg_z and l_mg_z (seen only through the roll rate, bounded by the
-    // roll axis's prior) are slightly over-confident on realistic cars:
-    // mean z^2 1.54-1.56 over the 40 runs (measured). An open gap, guarded
-    // at 2.0 so it cannot get worse unseen.
-    const WEAK_Z: [usize; 2] = [5, 7];
+    // Every quantity, the vertical lever arms included: they were guarded
+    // at 2.0 (mean z^2 1.50-1.56) until the rows' noise was measured at the
+    // suspension's band too (L.10f); 1.41 and 1.43 since.
     for i in 0..9 {
-        let limit = if WEAK_Z.contains(&i) { 2.0 } else { 1.5 };
-        if v.mean_z2[i] > limit {
+        if v.mean_z2[i] > 1.5 {
             bad.push(format!(
-                "{}: mean (err/sigma)^2 {:.2} > {limit}",
+                "{}: mean (err/sigma)^2 {:.2} > 1.5",
                 family::NAMES[i],
                 v.mean_z2[i]
             ));

@@ -31,6 +31,13 @@ fn main() {
         base.nhc_sigma_lat_mps = s;
         base.nhc_sigma_up_mps = s;
     }
+    if let Ok(g) = get("rollgain", "").parse::<f64>() {
+        // rollgain MEAN_DEG (with rollsigma SIGMA_DEG): the body-roll gain's prior, deg per m/s^2.
+        base.prior.roll_gain = g.to_radians();
+        if let Ok(s) = get("rollsigma", "").parse::<f64>() {
+            base.prior_sigma.roll_gain = s.to_radians();
+        }
+    }
     if let Ok(n) = get("per", "").parse::<u32>() {
         base.readings_per_update = n;
     }
