@@ -125,7 +125,7 @@ pub fn sim_config_sensors(seed: u64, car: Car, on: Effects, static_s: f64) -> Si
 /// [`mc_prior_sigma`], on top of `base` (the model under test).
 pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
     let n = SimConfig::paper(0);
-    let roll_axis = base.prior.roll_axis;
+    let (roll_axis, roll_gain) = (base.prior.roll_axis, base.prior.roll_gain);
     base.prior = LdvCalibration {
         phi_x: n.ldv.phi_x,
         phi_z: n.ldv.phi_z,
@@ -134,6 +134,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         l_mg_x: n.l_mg_m[0],
         l_mg_z: n.l_mg_m[2],
         roll_axis,
+        roll_gain,
         ..LdvCalibration::default()
     };
     let car = base.prior_sigma;
@@ -143,6 +144,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         } else {
             car.roll_axis
         },
+        roll_gain: car.roll_gain,
         ..mc_prior_sigma()
     };
     base
