@@ -1,4 +1,4 @@
-//! Colour-aware noise of the three LDV/NHC rows, eq. (L.10a)-(L.10f) of
+//! Colour-aware noise of the three LDV/NHC rows, eq. (L.10a)-(L.10g) of
 //! `docs/ldv-filter.md`: a real car's NHC violations (suspension modes, slip
 //! transients, road noise) are correlated over tenths of a second to
 //! seconds, but arrive at 100 Hz. Fused as white noise they make sigma
@@ -20,6 +20,9 @@ pub const MISMATCH_NIS: f64 = 3.0;
 /// Block lengths of the batch means (L.10b).
 pub const SCALES: usize = 3;
 
+/// The forward row, the LDV's (m axes: lateral, forward, vertical).
+pub const LDV_ROW: usize = 1;
+
 /// Settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RowNoiseConfig {
@@ -36,6 +39,14 @@ pub struct RowNoiseConfig {
     pub block_window_s: [f64; SCALES],
     /// Largest inflation factor.
     pub max_factor: f64,
+    /// Largest sigma of the LDV (forward) row, in multiples of its data
+    /// sheet's (L.10g): the LDV is the calibration's reference; a scale
+    /// error held with a small sigma makes a forward residual growing with
+    /// speed, which unbounded statistics would take for the LDV's noise
+    /// (and no reading would ever be gated again). Beyond this the reading
+    /// is gated, the lock-out watch (L.20) sees it, and MODEL_MISMATCH says
+    /// the LDV is noisier than its data sheet.
+    pub max_ldv_sigma_ratio: f64,
     /// Blocks of a length before its ratio is used.
     pub min_blocks: u32,
     /// Prior correlation factor of the NHC rows (L.10e): what a real car's
@@ -57,6 +68,7 @@ impl Default for RowNoiseConfig {
             block_s: [0.25, 1.0, 8.0],
             block_window_s: [120.0, 120.0, 400.0],
             max_factor: 1000.0,
+            max_ldv_sigma_ratio: 2.0,
             min_blocks: 10,
             prior_factor_nhc: 10.0,
             prior_blocks: 9,
@@ -144,12 +156,19 @@ impl RowNoise {
     /// Variance of row `i` for the next update, (m/s)^2, eq. (L.10c):
     /// `max(floor_i, white_i * factor_i)`, the measured noise power of the
     /// row, never below `floor_i`, the row's configured white variance at
-    /// this reading (the LDV row's depends on speed).
+    /// this reading (the LDV row's depends on speed); the LDV row's at most
+    /// `max_ldv_sigma_ratio^2 floor_i` (L.10g).
     pub fn variance(&self, i: usize, floor_i: f64) -> f64 {
         if !self.cfg.enabled {
             return floor_i;
         }
-        floor_i.max(self.white[i].max(0.0) * self.factor(i))
+        let v = floor_i.max(self.white[i].max(0.0) * self.factor(i));
+        if i == LDV_ROW {
+            let r = self.cfg.max_ldv_sigma_ratio;
+            v.min(r * r * floor_i)
+        } else {
+            v
+        }
     }
 
     /// Integrated correlation factor of row `i` as applied (1 when off).

@@ -1,4 +1,4 @@
-//! Unit tests of `row_noise.rs`: the measured row noise (L.10a)-(L.10f), (L.15b).
+//! Unit tests of `row_noise.rs`: the measured row noise (L.10a)-(L.10g), (L.15b).
 
 use super::*;
 use rand::SeedableRng;
@@ -244,4 +244,31 @@ fn suspension_band_noise_is_measured_at_its_band() {
     }
     let peak = variance_at(&r, 0.02, 1.5);
     assert!(before / peak < 0.12, "{before:e} against {peak:e}");
+}
+
+/// (L.10g): residuals growing with speed in the forward row (a scale error
+/// held with a small sigma) raise that row's variance to at most
+/// `max_ldv_sigma_ratio^2` times its data sheet's, so the gate still sees
+/// them; the NHC rows are not bounded so (their noise is the car's), and
+/// the report says the forward row's measured power exceeds what is used.
+#[test]
+fn the_ldv_row_cannot_take_a_scale_error_for_noise() {
+    let cfg = RowNoiseConfig::default();
+    let floor = 0.002;
+    let mut rn = RowNoise::new(cfg, [floor; 3]);
+    // 60 s at 50 Hz of a 2 % scale error at 1-12 m/s (0.02-0.24 m/s), the
+    // state part negligible; S as the filter would have it.
+    for k in 0..3000u32 {
+        let t = f64::from(k) * 0.02;
+        let r = 0.02 * (1.0 + (t / 5.0).min(11.0));
+        let s: [f64; 3] = std::array::from_fn(|i| rn.variance(i, floor * floor));
+        rn.push(t, &[r; 3], &[0.0; 3], &s);
+    }
+    let cap = cfg.max_ldv_sigma_ratio * cfg.max_ldv_sigma_ratio * floor * floor;
+    assert_eq!(rn.variance(LDV_ROW, floor * floor), cap);
+    for i in [0, 2] {
+        assert!(rn.variance(i, floor * floor) > 100.0 * cap, "row {i}");
+    }
+    let rep = rn.report();
+    assert!(rep.power_ratio[LDV_ROW] > MISMATCH_NIS, "{rep:?}");
 }

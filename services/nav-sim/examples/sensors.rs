@@ -1,8 +1,10 @@
 //! Real sensors and clocks, one variant per effect (issue 15's table):
 //! `cargo run --release -p nav-sim --example sensors -- <ideal|realistic>
-//! <effects> <first seed> <runs> [paper] [tier]`, effects `none`, `all` or a
-//! comma list of `vibration, sways, imu, ldv, clock`. One line per run and
-//! the verdict of the Monte-Carlo rules.
+//! <effects> <first seed> <runs> [paper] [tier] [ppm=X] [latency=MS] [window=MS]`,
+//! effects `none`, `all` or a comma list of `vibration, sways, imu, ldv,
+//! clock`; `ppm`, `latency`, `window` set the IMU crystal's rate and the
+//! LDV's latency and averaging window instead of drawing them. One line per
+//! run and the verdict of the Monte-Carlo rules.
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength};
 use nav_sim::Effects;
@@ -82,7 +84,20 @@ fn main() {
     );
     let mut all = Vec::new();
     for seed in first..first + runs {
-        let sc = family::sim_config_sensors(seed, car, on, len.static_s);
+        let mut sc = family::sim_config_sensors(seed, car, on, len.static_s);
+        let set = |k: &str| {
+            a.iter()
+                .find_map(|s| s.strip_prefix(k)?.parse::<f64>().ok())
+        };
+        if let Some(v) = set("ppm=") {
+            sc.realism.imu_clock_ppm = v;
+        }
+        if let Some(v) = set("latency=") {
+            sc.realism.ldv_latency_s = v * 1e-3;
+        }
+        if let Some(v) = set("window=") {
+            sc.realism.ldv_window_s = v * 1e-3;
+        }
         let rl = &sc.realism;
         println!(
             "      ldv window {:.1} ms latency {:.1} ms, imu clock {:+.1} ppm offset {:+.1} ms",
@@ -92,7 +107,7 @@ fn main() {
             rl.imu_clock_offset_s * 1e3
         );
         let trace = a.iter().any(|s| s == "trace");
-        let r = family::run_traced(seed, car, on, model, len, |k, nav| {
+        let r = family::run_config_traced(seed, car, &sc, model, len, |k, nav| {
             if trace && k % 2000 == 0 {
                 let st = nav.state();
                 println!(

@@ -9,6 +9,7 @@
 pub mod car;
 pub mod drives;
 pub mod family;
+pub mod family_verdict;
 pub mod profile;
 pub mod realism;
 pub mod replay;
