@@ -45,6 +45,9 @@ pub struct Navigator {
     /// The history's storage, allocated at start-up, moved into navigation.
     spare_hist: History,
     last_t_s: Option<f64>,
+    /// Time of the first accepted IMU sample: the epoch of the clock model
+    /// (L.17), `t_ref`.
+    first_t_s: Option<f64>,
     rejected_imu: u64,
     ldv_dropped_queue: u64,
     /// Queued readings used during a later `push_imu`, oldest first, with
@@ -110,6 +113,7 @@ impl Navigator {
             }),
             spare_hist: History::allocated(),
             last_t_s: None,
+            first_t_s: None,
             rejected_imu: 0,
             ldv_dropped_queue: 0,
             done: [None; QUEUE],
@@ -123,13 +127,17 @@ impl Navigator {
             return Err(e);
         }
         self.last_t_s = Some(s.t_s);
+        self.first_t_s.get_or_insert(s.t_s);
         let Some(a) = self.aided.as_mut() else {
             self.ins.push_imu(s)?;
             self.det.push_imu(s);
             if let Some((sd, p15)) = self.ins.aligned() {
                 let st = self.ins.state();
                 let mut filt = LdvFilter::new(&p15, self.cfg.ldv);
-                filt.clock.t_ref_s = sd.state().t_s;
+                // (L.17) the delay's prior describes the two stamp clocks at
+                // the first sample: their rate drifts them apart from there,
+                // over the static alignment too.
+                filt.clock.t_ref_s = self.first_t_s.unwrap_or(sd.state().t_s);
                 let mut hist = std::mem::replace(&mut self.spare_hist, History::none());
                 hist.restart(sd.state());
                 self.aided = Some(Aided {
