@@ -39,14 +39,16 @@ pub struct RowNoiseConfig {
     pub block_window_s: [f64; SCALES],
     /// Largest inflation factor.
     pub max_factor: f64,
-    /// Largest sigma of the LDV (forward) row, in multiples of its data
-    /// sheet's (L.10g): the LDV is the calibration's reference; a scale
-    /// error held with a small sigma makes a forward residual growing with
-    /// speed, which unbounded statistics would take for the LDV's noise
-    /// (and no reading would ever be gated again). Beyond this the reading
-    /// is gated, the lock-out watch (L.20) sees it, and MODEL_MISMATCH says
-    /// the LDV is noisier than its data sheet.
-    pub max_ldv_sigma_ratio: f64,
+    /// Largest sigma of each row, in multiples of its configured one
+    /// (`INFINITY`: unbounded), eq. (L.10g). The LDV (forward) row's is 2:
+    /// the LDV is the calibration's reference; a scale error held with a
+    /// small sigma makes a forward residual growing with speed, which
+    /// unbounded statistics would take for the LDV's noise (and no reading
+    /// would ever be gated again). Beyond it the reading is gated, the
+    /// lock-out watch (L.20) sees it, and MODEL_MISMATCH says the LDV is
+    /// noisier than its data sheet. The NHC rows' noise is the car's, which
+    /// no data sheet bounds.
+    pub max_sigma_ratio: [f64; 3],
     /// Blocks of a length before its ratio is used.
     pub min_blocks: u32,
     /// Prior correlation factor of the NHC rows (L.10e): what a real car's
@@ -68,7 +70,7 @@ impl Default for RowNoiseConfig {
             block_s: [0.25, 1.0, 8.0],
             block_window_s: [120.0, 120.0, 400.0],
             max_factor: 1000.0,
-            max_ldv_sigma_ratio: 2.0,
+            max_sigma_ratio: [f64::INFINITY, 2.0, f64::INFINITY],
             min_blocks: 10,
             prior_factor_nhc: 10.0,
             prior_blocks: 9,
@@ -156,15 +158,15 @@ impl RowNoise {
     /// Variance of row `i` for the next update, (m/s)^2, eq. (L.10c):
     /// `max(floor_i, white_i * factor_i)`, the measured noise power of the
     /// row, never below `floor_i`, the row's configured white variance at
-    /// this reading (the LDV row's depends on speed); the LDV row's at most
-    /// `max_ldv_sigma_ratio^2 floor_i` (L.10g).
+    /// this reading (the LDV row's depends on speed), and at most
+    /// `max_sigma_ratio_i^2 floor_i` (L.10g).
     pub fn variance(&self, i: usize, floor_i: f64) -> f64 {
         if !self.cfg.enabled {
             return floor_i;
         }
         let v = floor_i.max(self.white[i].max(0.0) * self.factor(i));
-        if i == LDV_ROW {
-            let r = self.cfg.max_ldv_sigma_ratio;
+        let r = self.cfg.max_sigma_ratio[i];
+        if r.is_finite() {
             v.min(r * r * floor_i)
         } else {
             v

@@ -248,7 +248,7 @@ fn suspension_band_noise_is_measured_at_its_band() {
 
 /// (L.10g): residuals growing with speed in the forward row (a scale error
 /// held with a small sigma) raise that row's variance to at most
-/// `max_ldv_sigma_ratio^2` times its data sheet's, so the gate still sees
+/// `max_sigma_ratio^2` times its data sheet's, so the gate still sees
 /// them; the NHC rows are not bounded so (their noise is the car's), and
 /// the report says the forward row's measured power exceeds what is used.
 #[test]
@@ -264,7 +264,8 @@ fn the_ldv_row_cannot_take_a_scale_error_for_noise() {
         let s: [f64; 3] = std::array::from_fn(|i| rn.variance(i, floor * floor));
         rn.push(t, &[r; 3], &[0.0; 3], &s);
     }
-    let cap = cfg.max_ldv_sigma_ratio * cfg.max_ldv_sigma_ratio * floor * floor;
+    let ratio = cfg.max_sigma_ratio[LDV_ROW];
+    let cap = ratio * ratio * floor * floor;
     assert_eq!(rn.variance(LDV_ROW, floor * floor), cap);
     for i in [0, 2] {
         assert!(rn.variance(i, floor * floor) > 100.0 * cap, "row {i}");
