@@ -1,8 +1,8 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [per 1|2]`
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [per 1|2] [car 0] [imu 0]`
 //! (`nhc`: the NHC rows' white sigma and floor, for probing (L.10c); `per`: readings per update,
-//! (L.15b); default the model's).
+//! (L.15b); default the model's; `car 0` / `imu 0`: without the car / IMU states, for probing).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -37,6 +37,16 @@ fn main() {
         if let Ok(s) = get("rollsigma", "").parse::<f64>() {
             base.prior_sigma.roll_gain = s.to_radians();
         }
+    }
+    if get("car", "1") == "0" {
+        // car 0: without the car states (L.3a), for probing.
+        base.meas.slip_state = false;
+        base.meas.pitch_state = false;
+        base.meas.car_states = false;
+    }
+    if get("imu", "1") == "0" {
+        // imu 0: without the IMU states (L.21), for probing.
+        base.imu = nav_core::imu_scale::ImuSpec::off();
     }
     if let Ok(n) = get("per", "").parse::<u32>() {
         base.readings_per_update = n;
