@@ -142,8 +142,10 @@ pub fn measure_with(
     let y = inp.reading_mps;
     let sf = 1.0 + cal.dk;
     let mut h = HMat::zeros();
-    // u = LDV-derived velocity of O_b in m axes; a = du/dv; g_w = du/dw.
-    let (u, v, a, g_w) = match opt.model {
+    // u = LDV-derived velocity of O_b in m axes; a = du/dv; g_w = du/dw;
+    // g_k = du/dk, k the local vertical in m axes (L.3c).
+    let k = c_nm.transpose() * Vec3::z();
+    let (u, v, a, g_w, g_k) = match opt.model {
         LdvModelKind::CarrierCentre => {
             let (lx, lz) = (cal.l_mg_x, cal.l_mg_z);
             // (L.2): forward speed of O_g from the reading.
@@ -183,10 +185,15 @@ pub fn measure_with(
             // about the roll axis, the slip velocity rolled with the body,
             // suspension pitch with its lag and about the pitch centre) plus
             // the lever arm to O_b.
+            // (L.3c) the roll axis and the pitch centre turn the body
+            // against the road: their rate is the body's less its part about
+            // the local vertical `k` (the road's turning, which a rolled or
+            // pitched body also sees in its pitch and roll gyros).
+            let wr = w - k * k.dot(&w);
             let u = Vec3::new(
-                s * v * v * w[2] + v * beta_lag + hr * w[1],
+                s * v * v * w[2] + v * beta_lag + hr * wr[1],
                 v,
-                v * beta * roll - cp * v * af - v * theta_lag - dp * w[0] + yr * w[1],
+                v * beta * roll - cp * v * af - v * theta_lag - dp * wr[0] + yr * wr[1],
             ) + w.cross(&cal.l_bg_m);
             // d(v beta)/dv = beta + v s w_z.
             let dvb_dv = beta + s * v * w[2];
@@ -199,9 +206,11 @@ pub fn measure_with(
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
             g_w[(0, 2)] += s * v * v;
             g_w[(2, 2)] += s * v * v * roll;
-            g_w[(0, 1)] += hr;
-            g_w[(2, 0)] -= dp;
-            g_w[(2, 1)] += yr;
+            // The roll-axis and pitch-centre terms are `cw wr`;
+            // d wr / dw = I - k k^T, d wr / dk = -((k . w) I + k w^T).
+            let cw = Mat3::new(0.0, hr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
+            g_w += cw * (Mat3::identity() - k * k.transpose());
+            let g_k = -cw * (Mat3::identity() * k.dot(&w) + k * w.transpose());
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(c_nm * skew(&w)));
             h.set_column(idx::L_MG_X, &(c_nm * a * (-w[2])));
@@ -218,13 +227,13 @@ pub fn measure_with(
                 h.set_column(idx::SLIP_MID, &col(v * lp[0], v * lp[0] * roll));
                 h.set_column(idx::SLIP_SLOW, &col(v * lp[1], v * lp[1] * roll));
                 h.set_column(idx::ROLL_GAIN, &col(0.0, v * beta * lp[0]));
-                h.set_column(idx::ROLL_AXIS_Y, &col(0.0, w[1]));
-                h.set_column(idx::ROLL_AXIS, &col(w[1], 0.0));
-                h.set_column(idx::PITCH_CTR, &col(0.0, -w[0]));
+                h.set_column(idx::ROLL_AXIS_Y, &col(0.0, wr[1]));
+                h.set_column(idx::ROLL_AXIS, &col(wr[1], 0.0));
+                h.set_column(idx::PITCH_CTR, &col(0.0, -wr[0]));
                 h.set_column(idx::PITCH_MID, &col(0.0, -v * fp[0]));
                 h.set_column(idx::PITCH_SLOW, &col(0.0, -v * fp[1]));
             }
-            (u, v, a, g_w)
+            (u, v, a, g_w, g_k)
         }
         LdvModelKind::Traditional => {
             // (L.9): the reading taken as the full velocity of O_m; l = O_b -> O_m.
@@ -232,7 +241,7 @@ pub fn measure_with(
             let u = Vec3::new(0.0, v, 0.0) - w.cross(&cal.l_bg_m);
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(-c_nm * skew(&w)));
-            (u, v, Vec3::y(), skew(&cal.l_bg_m))
+            (u, v, Vec3::y(), skew(&cal.l_bg_m), Mat3::zeros())
         }
     };
     let v_ldv_n = c_nm * u;
@@ -243,19 +252,25 @@ pub fn measure_with(
         .copy_from(&Mat3::identity());
     let c_bn = inp.c_nb.transpose();
     let via_w = c_nm * g_w * c_mb; // dZ/d(w_eb_b) = -via_w
-    h.fixed_view_mut::<3, 3>(0, at(idx::PHI))
-        .copy_from(&(-skew(&v_ldv_n) - via_w * c_bn * skew(&inp.w_ie_n)));
+                                   // (L.3c) k = c_mn e_z moves with the attitude, dk/dphi = -c_mn [e_z x],
+                                   // and with the misalignment, dk/dphi_x = (dc_mb/dphi_x) c_bn e_z.
+    let c_mn = c_nm.transpose();
+    let via_k = c_nm * g_k;
+    h.fixed_view_mut::<3, 3>(0, at(idx::PHI)).copy_from(
+        &(-skew(&v_ldv_n) - via_w * c_bn * skew(&inp.w_ie_n) + via_k * c_mn * skew(&Vec3::z())),
+    );
     h.fixed_view_mut::<3, 3>(0, at(idx::BG))
         .copy_from(&(-via_w));
     // (L.7) misalignment, scale factor.
     let cg = c_nm * g_w;
+    let up_b = c_bn * Vec3::z();
     h.set_column(
         idx::MIS_X,
-        &(inp.c_nb * dbm_x * u + cg * dmb_x * inp.w_eb_b),
+        &(inp.c_nb * dbm_x * u + cg * dmb_x * inp.w_eb_b + via_k * dmb_x * up_b),
     );
     h.set_column(
         idx::MIS_Z,
-        &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b),
+        &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b + via_k * dmb_z * up_b),
     );
     h.set_column(idx::DK, &(-c_nm * a * (y / (sf * sf))));
     MeasOut {

@@ -38,6 +38,10 @@ fn main() {
             base.prior_sigma.roll_gain = s.to_radians();
         }
     }
+    if let Ok(m) = get("rollaxis", "").parse::<f64>() {
+        // rollaxis MEAN_M: the roll axis depth's prior mean, m (L.3a).
+        base.prior.roll_axis = m;
+    }
     if get("car", "1") == "0" {
         // car 0: without the car states (L.3a), for probing.
         base.meas.slip_state = false;
