@@ -1,8 +1,8 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [per 1|2] [car 0] [imu 0]`
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [per 1|2] [car 0] [imu 0] [rollaxis MEAN_M]`
 //! (`nhc`: the NHC rows' white sigma and floor, for probing (L.10c); `per`: readings per update,
-//! (L.15b); default the model's; `car 0` / `imu 0`: without the car / IMU states, for probing).
+//! (L.15b); default the model's; `car 0` / `imu 0`: without the car / IMU states; `rollaxis`: the roll axis depth's prior mean; for probing).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
