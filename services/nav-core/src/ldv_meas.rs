@@ -143,7 +143,7 @@ pub fn measure_with(
     let sf = 1.0 + cal.dk;
     let mut h = HMat::zeros();
     // u = LDV-derived velocity of O_b in m axes; a = du/dv; g_w = du/dw;
-    // g_k = du/dk, k the local vertical in m axes (L.3c).
+    // g_k = du/dk, k the local vertical in m axes (L.3c), when any term has it.
     let k = c_nm.transpose() * Vec3::z();
     let (u, v, a, g_w, g_k) = match opt.model {
         LdvModelKind::CarrierCentre => {
@@ -208,9 +208,12 @@ pub fn measure_with(
             g_w[(2, 2)] += s * v * v * roll;
             // The roll-axis and pitch-centre terms are `cw wr`;
             // d wr / dw = I - k k^T, d wr / dk = -((k . w) I + k w^T).
-            let cw = Mat3::new(0.0, hr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
-            g_w += cw * (Mat3::identity() - k * k.transpose());
-            let g_k = -cw * (Mat3::identity() * k.dot(&w) + k * w.transpose());
+            // (None without the car states: no term moves with `k`.)
+            let g_k = opt.car_states.then(|| {
+                let cw = Mat3::new(0.0, hr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
+                g_w += cw * (Mat3::identity() - k * k.transpose());
+                -cw * (Mat3::identity() * k.dot(&w) + k * w.transpose())
+            });
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(c_nm * skew(&w)));
             h.set_column(idx::L_MG_X, &(c_nm * a * (-w[2])));
@@ -241,7 +244,7 @@ pub fn measure_with(
             let u = Vec3::new(0.0, v, 0.0) - w.cross(&cal.l_bg_m);
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(-c_nm * skew(&w)));
-            (u, v, Vec3::y(), skew(&cal.l_bg_m), Mat3::zeros())
+            (u, v, Vec3::y(), skew(&cal.l_bg_m), None)
         }
     };
     let v_ldv_n = c_nm * u;
@@ -251,27 +254,34 @@ pub fn measure_with(
     h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
         .copy_from(&Mat3::identity());
     let c_bn = inp.c_nb.transpose();
-    let via_w = c_nm * g_w * c_mb; // dZ/d(w_eb_b) = -via_w
-                                   // (L.3c) k = c_mn e_z moves with the attitude, dk/dphi = -c_mn [e_z x],
-                                   // and with the misalignment, dk/dphi_x = (dc_mb/dphi_x) c_bn e_z.
-    let c_mn = c_nm.transpose();
-    let via_k = c_nm * g_k;
-    h.fixed_view_mut::<3, 3>(0, at(idx::PHI)).copy_from(
-        &(-skew(&v_ldv_n) - via_w * c_bn * skew(&inp.w_ie_n) + via_k * c_mn * skew(&Vec3::z())),
-    );
+    // dZ/d(w_eb_b) = -via_w.
+    let via_w = c_nm * g_w * c_mb;
+    h.fixed_view_mut::<3, 3>(0, at(idx::PHI))
+        .copy_from(&(-skew(&v_ldv_n) - via_w * c_bn * skew(&inp.w_ie_n)));
     h.fixed_view_mut::<3, 3>(0, at(idx::BG))
         .copy_from(&(-via_w));
     // (L.7) misalignment, scale factor.
     let cg = c_nm * g_w;
-    let up_b = c_bn * Vec3::z();
     h.set_column(
         idx::MIS_X,
-        &(inp.c_nb * dbm_x * u + cg * dmb_x * inp.w_eb_b + via_k * dmb_x * up_b),
+        &(inp.c_nb * dbm_x * u + cg * dmb_x * inp.w_eb_b),
     );
     h.set_column(
         idx::MIS_Z,
-        &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b + via_k * dmb_z * up_b),
+        &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b),
     );
+    if let Some(g_k) = g_k {
+        // (L.3c) k = c_mn e_z moves with the attitude, dk/dphi = -c_mn [e_z x],
+        // and with the misalignment, dk/dphi_i = (dc_mb/dphi_i) c_bn e_z.
+        let via_k = c_nm * g_k;
+        let mut phi = h.fixed_view_mut::<3, 3>(0, at(idx::PHI));
+        phi += via_k * c_nm.transpose() * skew(&Vec3::z());
+        let up_b = c_bn * Vec3::z();
+        for (i, d) in [(idx::MIS_X, &dmb_x), (idx::MIS_Z, &dmb_z)] {
+            let col = h.column(i) + via_k * (d * up_b);
+            h.set_column(i, &col);
+        }
+    }
     h.set_column(idx::DK, &(-c_nm * a * (y / (sf * sf))));
     MeasOut {
         z,
