@@ -150,12 +150,21 @@ impl Aided {
         // (L.3b) the lateral acceleration (reading times the yaw rate, m
         // axes) and the forward acceleration of the SINS through their
         // bases; a_lat = v w_z with v the forward speed of O_g, eq. (L.2).
-        // (Taking the lever arm's rotational part `w' x l + w x (w x l)` out
-        // of the forward one, with w' from gyro differences, made the tier
-        // worse: its noise is what the pitch gains then fit.)
+        // In the realistic model the forward acceleration is O_g's, the
+        // car's: the squat follows the car, not the IMU's place on it. Of the
+        // lever arm's part `w' x l + w x (w x l)` only the centripetal one is
+        // taken out (exact from the gyros; in every turn `-w_z^2 l_y`, one
+        // sign, which the pitch gains fitted as a dive and phi_x then
+        // absorbed). Taking out `w' x l` too, with `w'` from gyro
+        // differences, made the tier worse: its noise is what the pitch
+        // gains then fit.
         let w_em_m = mis[3] * w_eb_b;
         let cal = &a.filt.cal;
-        let accel_fwd_raw = (c_nm.transpose() * acc_n)[1];
+        let mut acc_m = c_nm.transpose() * acc_n;
+        if meas.car_states {
+            acc_m -= w_em_m.cross(&w_em_m.cross(&cal.l_bg_m));
+        }
+        let accel_fwd_raw = acc_m[1];
         let v_g_fwd =
             l.speed_mps / (1.0 + cal.dk) - (w_em_m[2] * cal.l_mg_x - w_em_m[0] * cal.l_mg_z);
         let accel_lat_lp_mps2 = a.lat_lp.push(tau, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
