@@ -11,8 +11,8 @@ use crate::history::History;
 use crate::idx;
 use crate::ldv_filter::{LdvFilter, LdvOutcome, XVec};
 use crate::ldv_meas::{
-    measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S, PITCH_INPUT_S,
-    SLIP_BASIS_S,
+    accel_of_og_m, measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S,
+    PITCH_INPUT_S, SLIP_BASIS_S,
 };
 use crate::ldv_pair::{Group, Held, Reading};
 use crate::mech::Strapdown;
@@ -160,11 +160,12 @@ impl Aided {
         // gains then fit.
         let w_em_m = mis[3] * w_eb_b;
         let cal = &a.filt.cal;
-        let mut acc_m = c_nm.transpose() * acc_n;
-        if meas.car_states {
-            acc_m -= w_em_m.cross(&w_em_m.cross(&cal.l_bg_m));
-        }
-        let accel_fwd_raw = acc_m[1];
+        let acc_b_m = c_nm.transpose() * acc_n;
+        let accel_fwd_raw = if meas.car_states {
+            accel_of_og_m(&acc_b_m, &w_em_m, &cal.l_bg_m)[1]
+        } else {
+            acc_b_m[1]
+        };
         let v_g_fwd =
             l.speed_mps / (1.0 + cal.dk) - (w_em_m[2] * cal.l_mg_x - w_em_m[0] * cal.l_mg_z);
         let accel_lat_lp_mps2 = a.lat_lp.push(tau, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);

@@ -93,6 +93,14 @@ pub struct MeasOut {
     pub du_dw_m: Mat3,
 }
 
+/// Acceleration of O_g from the IMU's, eq. (L.3b): `a_g = a_b - w x (w x l_bg)`
+/// (m axes; `w_em_m` the body rate, `l_bg_m` the lever arm O_g -> O_b). The
+/// angular acceleration's part `w' x l_bg` is left in (from gyro differences
+/// it is noise the pitch gains would fit).
+pub fn accel_of_og_m(acc_b_m: &Vec3, w_em_m: &Vec3, l_bg_m: &Vec3) -> Vec3 {
+    acc_b_m - w_em_m.cross(&w_em_m.cross(l_bg_m))
+}
+
 /// `c_bm` (m to b) and its derivatives with respect to phi_x and phi_z,
 /// eq. (C.2): exact `c_bm = (Rz(phi_z) Rx(phi_x))^T` or the paper's `I - [phi x]`.
 /// Returns `(c_bm, dc_bm/dphi_x, dc_bm/dphi_z, c_mb, dc_mb/dphi_x, dc_mb/dphi_z)`.
@@ -143,8 +151,9 @@ pub fn measure_with(
     let sf = 1.0 + cal.dk;
     let mut h = HMat::zeros();
     // u = LDV-derived velocity of O_b in m axes; a = du/dv; g_w = du/dw;
-    // g_k = du/dk, k the local vertical in m axes (L.3c), when any term has it.
-    let k = c_nm.transpose() * Vec3::z();
+    // g_k = du/d(up_m), up_m the local vertical in m axes (L.3c), when any
+    // term has it.
+    let up_m = c_nm.transpose() * Vec3::z();
     let (u, v, a, g_w, g_k) = match opt.model {
         LdvModelKind::CarrierCentre => {
             let (lx, lz) = (cal.l_mg_x, cal.l_mg_z);
@@ -185,15 +194,15 @@ pub fn measure_with(
             // about the roll axis, the slip velocity rolled with the body,
             // suspension pitch with its lag and about the pitch centre) plus
             // the lever arm to O_b.
-            // (L.3c) the roll axis and the pitch centre turn the body
-            // against the road: their rate is the body's less its part about
-            // the local vertical `k` (the road's turning, which a rolled or
-            // pitched body also sees in its pitch and roll gyros).
-            let wr = w - k * k.dot(&w);
+            // (L.3c) the roll axis and the pitch centre turn the body m
+            // against the road r: their rate `w_rm_m` is the body's less its
+            // part about the local vertical `up_m` (the road's turning, which
+            // a rolled or pitched body also sees in its pitch and roll gyros).
+            let w_rm_m = w - up_m * up_m.dot(&w);
             let u = Vec3::new(
-                s * v * v * w[2] + v * beta_lag + hr * wr[1],
+                s * v * v * w[2] + v * beta_lag + hr * w_rm_m[1],
                 v,
-                v * beta * roll - cp * v * af - v * theta_lag - dp * wr[0] + yr * wr[1],
+                v * beta * roll - cp * v * af - v * theta_lag - dp * w_rm_m[0] + yr * w_rm_m[1],
             ) + w.cross(&cal.l_bg_m);
             // d(v beta)/dv = beta + v s w_z.
             let dvb_dv = beta + s * v * w[2];
@@ -206,13 +215,13 @@ pub fn measure_with(
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
             g_w[(0, 2)] += s * v * v;
             g_w[(2, 2)] += s * v * v * roll;
-            // The roll-axis and pitch-centre terms are `cw wr`;
-            // d wr / dw = I - k k^T, d wr / dk = -((k . w) I + k w^T).
-            // (None without the car states: no term moves with `k`.)
+            // The roll-axis and pitch-centre terms are `c_car w_rm_m`;
+            // d w_rm_m / dw = I - up up^T, d w_rm_m / d up = -((up . w) I + up w^T).
+            // (None without the car states: no term moves with `up_m`.)
             let g_k = opt.car_states.then(|| {
-                let cw = Mat3::new(0.0, hr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
-                g_w += cw * (Mat3::identity() - k * k.transpose());
-                -cw * (Mat3::identity() * k.dot(&w) + k * w.transpose())
+                let c_car = Mat3::new(0.0, hr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
+                g_w += c_car * (Mat3::identity() - up_m * up_m.transpose());
+                -c_car * (Mat3::identity() * up_m.dot(&w) + up_m * w.transpose())
             });
             h.fixed_view_mut::<3, 3>(0, at(idx::L_BG))
                 .copy_from(&(c_nm * skew(&w)));
@@ -230,9 +239,9 @@ pub fn measure_with(
                 h.set_column(idx::SLIP_MID, &col(v * lp[0], v * lp[0] * roll));
                 h.set_column(idx::SLIP_SLOW, &col(v * lp[1], v * lp[1] * roll));
                 h.set_column(idx::ROLL_GAIN, &col(0.0, v * beta * lp[0]));
-                h.set_column(idx::ROLL_AXIS_Y, &col(0.0, wr[1]));
-                h.set_column(idx::ROLL_AXIS, &col(wr[1], 0.0));
-                h.set_column(idx::PITCH_CTR, &col(0.0, -wr[0]));
+                h.set_column(idx::ROLL_AXIS_Y, &col(0.0, w_rm_m[1]));
+                h.set_column(idx::ROLL_AXIS, &col(w_rm_m[1], 0.0));
+                h.set_column(idx::PITCH_CTR, &col(0.0, -w_rm_m[0]));
                 h.set_column(idx::PITCH_MID, &col(0.0, -v * fp[0]));
                 h.set_column(idx::PITCH_SLOW, &col(0.0, -v * fp[1]));
             }
@@ -271,8 +280,9 @@ pub fn measure_with(
         &(inp.c_nb * dbm_z * u + cg * dmb_z * inp.w_eb_b),
     );
     if let Some(g_k) = g_k {
-        // (L.3c) k = c_mn e_z moves with the attitude, dk/dphi = -c_mn [e_z x],
-        // and with the misalignment, dk/dphi_i = (dc_mb/dphi_i) c_bn e_z.
+        // (L.3c) up_m = c_mn e_z moves with the attitude, d up_m/dphi =
+        // -c_mn [e_z x], and with the misalignment, d up_m/dphi_i =
+        // (dc_mb/dphi_i) c_bn e_z.
         let via_k = c_nm * g_k;
         let mut phi = h.fixed_view_mut::<3, 3>(0, at(idx::PHI));
         phi += via_k * c_nm.transpose() * skew(&Vec3::z());
