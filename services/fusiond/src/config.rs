@@ -39,7 +39,8 @@ pub struct Filter {
     pub pitch_state: bool,
     /// The paper's small-angle misalignment `I - [phi x]` instead of the exact rotation.
     pub small_angle: bool,
-    /// Lateral NHC noise (the realistic model's floor), m/s; default the model's.
+    /// Lateral NHC noise, m/s (the realistic model's start: the measured
+    /// noise stays above a sixth of it); default the model's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nhc_sigma_lat_mps: Option<f64>,
     /// Vertical NHC noise, m/s; default the model's.

@@ -44,8 +44,9 @@ pub struct Args {
     /// speeds: the odometer's noise and scale prior, docs/ldv-filter.md (L.24)).
     #[arg(long, default_value = "ldv", value_parser = |s: &str| s.parse::<nav_core::settings::SpeedSensor>())]
     pub speed_sensor: nav_core::settings::SpeedSensor,
-    /// Lateral NHC noise, m/s (the floor of the measured noise with
-    /// --model realistic; default: the model's, 0.012 or 0.02).
+    /// Lateral NHC noise, m/s (with --model realistic the noise before the
+    /// car is measured; the measured one stays above a sixth of it;
+    /// default: the model's, 0.012 or 0.02).
     #[arg(long)]
     pub nhc_sigma_lat: Option<f64>,
     /// Vertical NHC noise, m/s (as --nhc-sigma-lat).

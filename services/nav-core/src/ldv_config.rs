@@ -8,9 +8,11 @@ use crate::ldv_meas::MeasOptions;
 use crate::ldv_time::LdvTiming;
 use crate::row_noise::RowNoiseConfig;
 
-/// Floor of the lateral and vertical NHC rows' noise with the measured row
-/// noise on (L.10c), m/s. The paper's model, without it, uses 20 mm/s.
-pub const NHC_FLOOR_MPS: f64 = 0.012;
+/// The lateral and vertical NHC rows' configured noise with the measured row
+/// noise on, m/s: their noise before this car is measured (the start of
+/// (L.10e)); the measurement may go down to a sixth of it (L.10c). The
+/// paper's model, without the measurement, uses 20 mm/s.
+pub const NHC_SIGMA_MPS: f64 = 0.012;
 
 /// Configuration of the LDV/NHC aiding and calibration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,8 +31,10 @@ pub struct LdvFilterConfig {
     pub nhc_sigma_lat_mps: f64,
     /// Vertical NHC row noise, m/s.
     pub nhc_sigma_up_mps: f64,
-    /// Colour-aware row noise measured from the residuals (L.10a)-(L.10d);
-    /// the sigmas above are then the floors of the white part.
+    /// Colour-aware row noise measured from the residuals (L.10a)-(L.10g);
+    /// the sigmas above are then the rows' noise at the start (L.10e), and
+    /// the measured noise stays above `row_noise.min_sigma_ratio` times
+    /// them (L.10c).
     pub row_noise: RowNoiseConfig,
     /// NIS gate (chi-square, 3 dof); 16.27 = 99.9 %.
     pub gate_nis: f64,
@@ -105,8 +109,8 @@ impl Default for LdvFilterConfig {
             imu: ImuSpec::default(),
             ldv_sigma_frac: 1e-3,
             ldv_sigma_floor_mps: 2e-3,
-            nhc_sigma_lat_mps: NHC_FLOOR_MPS,
-            nhc_sigma_up_mps: NHC_FLOOR_MPS,
+            nhc_sigma_lat_mps: NHC_SIGMA_MPS,
+            nhc_sigma_up_mps: NHC_SIGMA_MPS,
             row_noise: RowNoiseConfig::default(),
             gate_nis: 16.27,
             readings_per_update: 2,

@@ -24,7 +24,7 @@ pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 pub const MAX_EPOCHS_AT_ONCE: u32 = 4;
 
 pub use crate::ldv_config::{
-    between_drives, LdvCounters, LdvFilterConfig, LdvOutcome, BETWEEN_DRIVES_SIGMA, NHC_FLOOR_MPS,
+    between_drives, LdvCounters, LdvFilterConfig, LdvOutcome, BETWEEN_DRIVES_SIGMA, NHC_SIGMA_MPS,
 };
 
 /// The filter: covariance and the calibration estimate.

@@ -49,6 +49,14 @@ pub struct RowNoiseConfig {
     /// noisier than its data sheet. The NHC rows' noise is the car's, which
     /// no data sheet bounds.
     pub max_sigma_ratio: [f64; 3],
+    /// Smallest sigma of each row, in multiples of its configured one,
+    /// eq. (L.10c). The configured sigma is the row's noise before this car
+    /// is measured (the start of (L.10e)); the measurement may then go below
+    /// it, down to this. The NHC rows' is 1/6 (2 mm/s with their 12 mm/s,
+    /// the LDV's own velocity floor: no car's NHC is claimed to hold better
+    /// than the reference measures). The LDV row's is 1: never below its
+    /// data sheet.
+    pub min_sigma_ratio: [f64; 3],
     /// Blocks of a length before its ratio is used.
     pub min_blocks: u32,
     /// Prior correlation factor of the NHC rows (L.10e): what a real car's
@@ -71,6 +79,7 @@ impl Default for RowNoiseConfig {
             block_window_s: [120.0, 120.0, 400.0],
             max_factor: 1000.0,
             max_sigma_ratio: [f64::INFINITY, 2.0, f64::INFINITY],
+            min_sigma_ratio: [1.0 / 6.0, 1.0, 1.0 / 6.0],
             min_blocks: 10,
             prior_factor_nhc: 10.0,
             prior_blocks: 9,
@@ -156,15 +165,16 @@ impl RowNoise {
     }
 
     /// Variance of row `i` for the next update, (m/s)^2, eq. (L.10c):
-    /// `max(floor_i, white_i * factor_i)`, the measured noise power of the
-    /// row, never below `floor_i`, the row's configured white variance at
-    /// this reading (the LDV row's depends on speed), and at most
-    /// `max_sigma_ratio_i^2 floor_i` (L.10g).
+    /// `white_i * factor_i`, the measured noise power of the row, at least
+    /// `min_sigma_ratio_i^2 floor_i` and at most `max_sigma_ratio_i^2
+    /// floor_i` (L.10g), with `floor_i` the row's configured white variance
+    /// at this reading (the LDV row's depends on speed).
     pub fn variance(&self, i: usize, floor_i: f64) -> f64 {
         if !self.cfg.enabled {
             return floor_i;
         }
-        let v = floor_i.max(self.white[i].max(0.0) * self.factor(i));
+        let m = self.cfg.min_sigma_ratio[i];
+        let v = (m * m * floor_i).max(self.white[i].max(0.0) * self.factor(i));
         let r = self.cfg.max_sigma_ratio[i];
         if r.is_finite() {
             v.min(r * r * floor_i)

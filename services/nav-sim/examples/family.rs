@@ -1,8 +1,10 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [per 1|2] [car 0] [imu 0] [rollaxis MEAN_M]`
-//! (`nhc`: the NHC rows' white sigma and floor, for probing (L.10c); `per`: readings per update,
-//! (L.15b); default the model's; `car 0` / `imu 0`: without the car / IMU states; `rollaxis`: the roll axis depth's prior mean; for probing).
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per 1|2] [car 0] [imu 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
+//! (`nhc`: the NHC rows' configured sigma, the start of (L.10e), `nhclat` the lateral row's alone,
+//! `nhcmin` their smallest measured sigma over it (L.10c); `per`: readings per update,
+//! (L.15b); default the model's; `car 0` / `imu 0`: without the car / IMU states; `rollaxis`: the
+//! roll axis depth's prior mean, `rollright` the sigma of its offset to the right; for probing).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -31,6 +33,10 @@ fn main() {
         base.nhc_sigma_lat_mps = s;
         base.nhc_sigma_up_mps = s;
     }
+    if let Ok(s) = get("nhclat", "").parse::<f64>() {
+        // nhclat SIGMA_MPS: the lateral NHC row's alone, for probing (L.10c).
+        base.nhc_sigma_lat_mps = s;
+    }
     if let Ok(g) = get("rollgain", "").parse::<f64>() {
         // rollgain MEAN_DEG (with rollsigma SIGMA_DEG): the body-roll gain's prior, deg per m/s^2.
         base.prior.roll_gain = g.to_radians();
@@ -41,6 +47,15 @@ fn main() {
     if let Ok(m) = get("rollaxis", "").parse::<f64>() {
         // rollaxis MEAN_M: the roll axis depth's prior mean, m (L.3a).
         base.prior.roll_axis = m;
+    }
+    if let Ok(m) = get("nhcmin", "").parse::<f64>() {
+        // nhcmin RATIO: the NHC rows' smallest sigma over their configured one (L.10c).
+        base.row_noise.min_sigma_ratio[0] = m;
+        base.row_noise.min_sigma_ratio[2] = m;
+    }
+    if let Ok(s) = get("rollright", "").parse::<f64>() {
+        // rollright SIGMA_M: the roll axis's offset to the right, its prior sigma, m (L.3a).
+        base.prior_sigma.roll_axis_right = s;
     }
     if get("car", "1") == "0" {
         // car 0: without the car states (L.3a), for probing.

@@ -97,7 +97,7 @@ impl VehicleDynamics {
             roll_freq_hz: uni(&mut r, 1.0, 2.0),
             roll_damping: uni(&mut r, 0.3, 0.6),
             roll_axis_below_m: uni(&mut r, 0.1, 0.5),
-            roll_axis_right_m: uni(&mut r, -0.03, 0.03),
+            roll_axis_right_m: uni(&mut r, -0.052, 0.052),
             heave_amp_m: 0.0,
             heave_freq_hz: 0.0,
             road: RoadNoise {

@@ -146,6 +146,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
             car.roll_axis
         },
         roll_gain: car.roll_gain,
+        roll_axis_right: car.roll_axis_right,
         ..mc_prior_sigma()
     };
     base
