@@ -52,10 +52,12 @@ pub struct RowNoiseConfig {
     /// Smallest sigma of each row, in multiples of its configured one,
     /// eq. (L.10c). The configured sigma is the row's noise before this car
     /// is measured (the start of (L.10e)); the measurement may then go below
-    /// it, down to this. The NHC rows' is 1/6 (2 mm/s with their 12 mm/s,
+    /// it, down to this. The lateral row's is 1/6 (2 mm/s with its 12 mm/s,
     /// the LDV's own velocity floor: no car's NHC is claimed to hold better
-    /// than the reference measures). The LDV row's is 1: never below its
-    /// data sheet.
+    /// than the reference measures). The vertical row's is 1: a car's
+    /// vertical noise is measured above its 12 mm/s, and below it (an ideal
+    /// car with real sensors) one run's l_bg_x went to 4 sigma. The LDV
+    /// row's is 1: never below its data sheet.
     pub min_sigma_ratio: [f64; 3],
     /// Blocks of a length before its ratio is used.
     pub min_blocks: u32,
@@ -79,7 +81,7 @@ impl Default for RowNoiseConfig {
             block_window_s: [120.0, 120.0, 400.0],
             max_factor: 1000.0,
             max_sigma_ratio: [f64::INFINITY, 2.0, f64::INFINITY],
-            min_sigma_ratio: [1.0 / 6.0, 1.0, 1.0 / 6.0],
+            min_sigma_ratio: [1.0 / 6.0, 1.0, 1.0],
             min_blocks: 10,
             prior_factor_nhc: 10.0,
             prior_blocks: 9,

@@ -274,30 +274,46 @@ fn the_ldv_row_cannot_take_a_scale_error_for_noise() {
     assert!(rep.power_ratio[LDV_ROW] > MISMATCH_NIS, "{rep:?}");
 }
 
-/// (L.10c): a row whose residuals are quieter than its configured sigma
-/// (the start's noise, (L.10e)) is given their measured noise, down to
-/// `min_sigma_ratio` times that sigma; the LDV row never goes below its
-/// data sheet.
-#[test]
-fn the_measured_noise_may_go_below_the_configured_down_to_the_floor() {
-    let cfg = RowNoiseConfig::default();
-    let sigma: f64 = 0.012;
-    let floor = sigma * sigma;
-    let mut rn = RowNoise::new(cfg, [sigma; 3]);
+/// White residuals of `sigma_r` per row for 3000 s at 50 Hz, the state
+/// part negligible, into rows configured at 12 mm/s; the rows' variances.
+fn variances_after_quiet_rows(cfg: RowNoiseConfig, sigma_r: [f64; 3]) -> [f64; 3] {
+    let floor = 0.012f64.powi(2);
+    let mut rn = RowNoise::new(cfg, [0.012; 3]);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-    // 3000 s at 50 Hz of white residuals: 4 mm/s lateral, 0.5 mm/s in the
-    // forward and vertical rows; the state part negligible.
     for k in 0..150_000u32 {
         let t = f64::from(k) * 0.02;
-        let mut g = || -> f64 { StandardNormal.sample(&mut rng) };
-        let r = [0.004 * g(), 0.0005 * g(), 0.0005 * g()];
+        let r: [f64; 3] = std::array::from_fn(|i| {
+            let g: f64 = StandardNormal.sample(&mut rng);
+            sigma_r[i] * g
+        });
         let s: [f64; 3] = std::array::from_fn(|i| rn.variance(i, floor));
         rn.push(t, &r, &[0.0; 3], &s);
     }
-    let lat = rn.variance(0, floor);
-    assert!(lat > 1.2e-5 && lat < 3.0e-5, "lateral {lat}");
-    let m = cfg.min_sigma_ratio[2];
-    assert!((m - 1.0 / 6.0).abs() < 1e-12);
-    assert_eq!(rn.variance(2, floor), m * m * floor);
-    assert_eq!(rn.variance(LDV_ROW, floor), floor);
+    std::array::from_fn(|i| rn.variance(i, floor))
+}
+
+/// (L.10c): a row whose residuals are quieter than its configured sigma
+/// (the start's noise, (L.10e)) is given their measured noise, down to
+/// `min_sigma_ratio` times that sigma; a row whose ratio is 1 (the LDV's,
+/// and by default the vertical one) never goes below its configured sigma.
+#[test]
+fn the_measured_noise_may_go_below_the_configured_down_to_the_floor() {
+    let floor = 0.012f64.powi(2);
+    let m = 1.0 / 6.0;
+    let cfg = RowNoiseConfig {
+        min_sigma_ratio: [m, 1.0, m],
+        ..Default::default()
+    };
+    // 0.5 mm/s lateral (below the floor's 2 mm/s), 4 mm/s vertical.
+    let v = variances_after_quiet_rows(cfg, [0.0005, 0.0005, 0.004]);
+    assert_eq!(v[0], m * m * floor);
+    assert_eq!(v[LDV_ROW], floor);
+    assert!(v[2] > 1.2e-5 && v[2] < 3.0e-5, "vertical {}", v[2]);
+    // The default: the lateral row measured, the vertical row at its
+    // configured sigma.
+    let d = RowNoiseConfig::default();
+    assert_eq!(d.min_sigma_ratio, [m, 1.0, 1.0]);
+    let v = variances_after_quiet_rows(d, [0.004, 0.0005, 0.0005]);
+    assert!(v[0] > 1.2e-5 && v[0] < 3.0e-5, "lateral {}", v[0]);
+    assert_eq!([v[LDV_ROW], v[2]], [floor; 2]);
 }
