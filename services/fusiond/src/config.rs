@@ -43,7 +43,8 @@ pub struct Filter {
     /// noise stays above a sixth of it); default the model's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nhc_sigma_lat_mps: Option<f64>,
-    /// Vertical NHC noise, m/s; default the model's.
+    /// Vertical NHC noise, m/s (the realistic model's start and the floor
+    /// of its measured noise); default the model's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nhc_sigma_up_mps: Option<f64>,
     /// NIS gate (3 dof).

@@ -49,7 +49,8 @@ pub struct Args {
     /// default: the model's, 0.012 or 0.02).
     #[arg(long)]
     pub nhc_sigma_lat: Option<f64>,
-    /// Vertical NHC noise, m/s (as --nhc-sigma-lat).
+    /// Vertical NHC noise, m/s (as --nhc-sigma-lat, but the measured noise
+    /// stays above it).
     #[arg(long)]
     pub nhc_sigma_up: Option<f64>,
     /// The sensors' data sheets (realistic model).

@@ -10,8 +10,9 @@ use crate::row_noise::RowNoiseConfig;
 
 /// The lateral and vertical NHC rows' configured noise with the measured row
 /// noise on, m/s: their noise before this car is measured (the start of
-/// (L.10e)); the measurement may go down to a sixth of it (L.10c). The
-/// paper's model, without the measurement, uses 20 mm/s.
+/// (L.10e)); the lateral row's measurement may go down to a sixth of it,
+/// the vertical row's stays above it (L.10c). The paper's model, without
+/// the measurement, uses 20 mm/s.
 pub const NHC_SIGMA_MPS: f64 = 0.012;
 
 /// Configuration of the LDV/NHC aiding and calibration.
