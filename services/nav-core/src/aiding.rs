@@ -273,7 +273,7 @@ impl Aided {
     fn fuse(&mut self, g: &Group) -> (Option<XVec>, LdvOutcome) {
         // (L.10c): each row's white variance times its correlation factor.
         let nz = &self.filt.noise;
-        let var_m: [f64; 3] = std::array::from_fn(|i| g.scale * nz.variance(i, g.floor[i]));
+        let var_m: [f64; 3] = std::array::from_fn(|i| g.scale * nz.variance(i, g.var_c[i]));
         let r = g.c_nm * Mat3::from_diagonal(&Vec3::from(var_m)) * g.c_nm.transpose();
         let ct = g.c_nm.transpose();
         let r_m = ct * g.z;

@@ -1,5 +1,5 @@
 //! Two LDV readings per update, eq. (L.15b) of `docs/ldv-filter.md`: a
-//! moving reading's measurement (residual, Jacobian, noise floor) is held
+//! moving reading's measurement (residual, Jacobian, configured noise) is held
 //! until the next one, and the update takes their mean. The NHC rows'
 //! noise is correlated over 50 ms or more and the INS windows of two
 //! readings 10 ms apart overlap, so the pair carries nearly the
@@ -71,9 +71,10 @@ pub(crate) struct Group {
     pub(crate) y_mps: f64,
     /// Time stamp of the last reading, s.
     pub(crate) t_s: f64,
-    /// Per-row floor of the variance of an update of `per_update`
-    /// readings (m axes: lateral, forward, vertical), (m/s)^2.
-    pub(crate) floor: [f64; 3],
+    /// Per-row configured variance of an update of `per_update` readings
+    /// (m axes: lateral, forward, vertical), (m/s)^2: the start of the
+    /// measured row noise and the base of its bounds (L.10c).
+    pub(crate) var_c: [f64; 3],
     /// Factor on that variance for this group: `per_update / k` (a lone
     /// reading of a pair has the variance of one reading).
     pub(crate) scale: f64,
@@ -126,7 +127,7 @@ impl Group {
             y_mps: y,
             t_s: t,
             // The LDV row's independent reading noise: sum / (k per).
-            floor: [var_lat / per, var_fwd_sum / (k * per), var_up / per],
+            var_c: [var_lat / per, var_fwd_sum / (k * per), var_up / per],
             scale: per / k,
             readings: k as u64,
             full: (k - per).abs() < 0.5,
@@ -159,8 +160,8 @@ mod tests {
         assert_eq!((g.y_mps, g.t_s, g.readings, g.full), (12.0, 1.014, 2, true));
         // NHC: half a reading's variance; LDV: the variance of a mean of two
         // independent readings.
-        assert_eq!([g.floor[0], g.floor[2]], [0.72e-4, 0.5e-4]);
-        assert!((g.floor[1] - 2.5e-6).abs() < 1e-18);
+        assert_eq!([g.var_c[0], g.var_c[2]], [0.72e-4, 0.5e-4]);
+        assert!((g.var_c[1] - 2.5e-6).abs() < 1e-18);
         assert_eq!(g.scale, 1.0);
     }
 
@@ -169,11 +170,11 @@ mod tests {
         let a = reading(1.0, 1.0, 4e-6);
         let g = Group::of(&a, None, 2, 1.44e-4, 1.0e-4);
         assert!(!g.full && g.readings == 1);
-        let var: Vec<f64> = g.floor.iter().map(|f| f * g.scale).collect();
+        let var: Vec<f64> = g.var_c.iter().map(|f| f * g.scale).collect();
         assert_eq!(var, [1.44e-4, 4e-6, 1.0e-4]);
         // One reading per update: the reading as it is.
         let g1 = Group::of(&a, None, 1, 1.44e-4, 1.0e-4);
-        assert!(g1.full && g1.scale == 1.0 && g1.floor == [1.44e-4, 4e-6, 1.0e-4]);
+        assert!(g1.full && g1.scale == 1.0 && g1.var_c == [1.44e-4, 4e-6, 1.0e-4]);
     }
 
     #[test]

@@ -125,7 +125,7 @@ impl RowNoiseReport {
 pub struct RowNoise {
     cfg: RowNoiseConfig,
     /// Configured white variances, (m/s)^2.
-    floor: [f64; 3],
+    var_c: [f64; 3],
     /// EWMA of `r^2 - hph` per row.
     white: [f64; 3],
     /// EWMA of `r^2 / S` per row.
@@ -142,21 +142,21 @@ impl RowNoise {
     /// vertical) of one update (one reading, or the mean of two (L.15b)).
     /// The averages run over time, not counts: the same at any update rate.
     pub fn new(cfg: RowNoiseConfig, sigma: [f64; 3]) -> Self {
-        let floor = sigma.map(|s| s * s);
+        let var_c = sigma.map(|s| s * s);
         let f = cfg.prior_factor_nhc;
         let prior = [f, 1.0, f];
         Self {
             cfg,
-            floor,
+            var_c,
             // (L.10e) the rows start at their configured noise.
-            white: floor,
+            white: var_c,
             nis: [1.0; 3],
             r_used: [0.0; 3],
             scales: std::array::from_fn(|k| {
                 Blocks::new(
                     cfg.block_s[k],
                     cfg.block_window_s[k],
-                    &floor,
+                    &var_c,
                     &prior,
                     cfg.prior_blocks,
                 )
@@ -168,18 +168,18 @@ impl RowNoise {
 
     /// Variance of row `i` for the next update, (m/s)^2, eq. (L.10c):
     /// `white_i * factor_i`, the measured noise power of the row, at least
-    /// `min_sigma_ratio_i^2 floor_i` and at most `max_sigma_ratio_i^2
-    /// floor_i` (L.10g), with `floor_i` the row's configured white variance
+    /// `min_sigma_ratio_i^2 var_c_i` and at most `max_sigma_ratio_i^2
+    /// var_c_i` (L.10g), with `var_c_i` the row's configured white variance
     /// at this reading (the LDV row's depends on speed).
-    pub fn variance(&self, i: usize, floor_i: f64) -> f64 {
+    pub fn variance(&self, i: usize, var_c_i: f64) -> f64 {
         if !self.cfg.enabled {
-            return floor_i;
+            return var_c_i;
         }
         let m = self.cfg.min_sigma_ratio[i];
-        let v = (m * m * floor_i).max(self.white[i].max(0.0) * self.factor(i));
+        let v = (m * m * var_c_i).max(self.white[i].max(0.0) * self.factor(i));
         let r = self.cfg.max_sigma_ratio[i];
         if r.is_finite() {
-            v.min(r * r * floor_i)
+            v.min(r * r * var_c_i)
         } else {
             v
         }
@@ -199,7 +199,7 @@ impl RowNoise {
     pub fn measured_factor(&self, i: usize) -> f64 {
         let mut f: f64 = 1.0;
         for b in &self.scales {
-            if let Some(r) = b.ratio(i, self.floor[i], self.cfg.min_blocks) {
+            if let Some(r) = b.ratio(i, self.var_c[i], self.cfg.min_blocks) {
                 f = f.max(r);
             }
         }
@@ -238,7 +238,7 @@ impl RowNoise {
             // states settle, `r^2 - hph` is the noise of a large number
             // minus a large number, mostly negative, and an average over
             // minutes would remember it for minutes.
-            if hph[i] <= self.floor[i] {
+            if hph[i] <= self.var_c[i] {
                 self.white[i] += a * ((rc[i] * rc[i] - hph[i]) - self.white[i]);
             }
             self.nis[i] += w * (rc[i] * rc[i] / s[i] - self.nis[i]);
@@ -246,9 +246,9 @@ impl RowNoise {
         }
         // More than 0.2 s since the last reading, or the first one (NaN).
         let gap = (t_s - self.last_t).is_nan() || t_s - self.last_t > 0.2;
-        let floor = self.floor;
+        let var_c = self.var_c;
         for b in &mut self.scales {
-            b.push(t_s, gap, &rc, hph, &floor);
+            b.push(t_s, gap, &rc, hph, &var_c);
         }
         self.last_t = t_s;
         self.seen += 1;
