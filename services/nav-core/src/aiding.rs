@@ -114,7 +114,7 @@ impl Aided {
         // so that this reading's measurement sees its feedback.
         if let Some(p) = self.held {
             let moving = l.speed_mps.abs() >= self.filt.cfg.min_speed_mps;
-            if !(moving && p.pairs_with(tau)) {
+            if !(moving && p.joined_by(tau)) {
                 self.fuse_held_alone();
             }
         }
@@ -248,18 +248,20 @@ impl Aided {
                 y_mps: y,
                 var_fwd: sig_fwd * sig_fwd,
             };
-            match a.held.take() {
-                // (L.15b) the second of a pair (a held reading this one
-                // could not join was fused alone above).
-                Some(p) => a.fuse(&a.group(&p.reading, Some(&one))),
-                None if a.filt.cfg.readings_per_update > 1 => {
-                    a.held = Some(Held {
-                        reading: one,
-                        at_s: cur.t_s,
-                    });
-                    (None, LdvOutcome::Held)
+            // (L.15b) the next of an update's readings (held readings this
+            // one could not join were fused above).
+            let held = match a.held.take() {
+                Some(mut p) => {
+                    p.add(&one, cur.t_s);
+                    p
                 }
-                None => a.fuse(&a.group(&one, None)),
+                None => Held::start(&one, cur.t_s, a.filt.cfg.readings_per_update),
+            };
+            if held.is_full() {
+                a.fuse(&a.group(&held))
+            } else {
+                a.held = Some(held);
+                (None, LdvOutcome::Held)
             }
         };
         if let Some(dx) = dx {
@@ -295,24 +297,23 @@ impl Aided {
         (dx, out)
     }
 
-    /// The update's measurement from one or two readings with the
+    /// The update's measurement from the held readings with the
     /// configured NHC rows, eq. (L.15b).
-    fn group(&self, first: &Reading, second: Option<&Reading>) -> Group {
+    fn group(&self, held: &Held) -> Group {
         let c = &self.filt.cfg;
         Group::of(
-            first,
-            second,
-            c.readings_per_update,
+            held,
             c.nhc_sigma_lat_mps * c.nhc_sigma_lat_mps,
             c.nhc_sigma_up_mps * c.nhc_sigma_up_mps,
         )
     }
 
-    /// Fuse a held reading alone (L.15b): its partner did not come in time.
-    /// Its outcome is in the counters only (it was reported `Held`).
+    /// Fuse the held readings as they are (L.15b): the rest of their update
+    /// did not come in time. Its outcome is in the counters only (they were
+    /// reported `Held`).
     pub(crate) fn fuse_held_alone(&mut self) {
         let Some(p) = self.held.take() else { return };
-        if let (Some(dx), _) = self.fuse(&self.group(&p.reading, None)) {
+        if let (Some(dx), _) = self.fuse(&self.group(&p)) {
             self.feedback_sins(&dx);
         }
     }

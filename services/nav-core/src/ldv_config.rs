@@ -16,6 +16,9 @@ use crate::row_noise::RowNoiseConfig;
 pub const NHC_SIGMA_MPS: f64 = 0.012;
 
 /// Configuration of the LDV/NHC aiding and calibration.
+/// Most moving LDV readings in one update (L.15b).
+pub const MAX_READINGS_PER_UPDATE: u32 = 32;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LdvFilterConfig {
     /// Measurement model options.
@@ -41,7 +44,8 @@ pub struct LdvFilterConfig {
     pub gate_nis: f64,
     /// Moving LDV readings per update, eq. (L.15b): 2 = each update the
     /// mean of two consecutive readings (50 Hz at a 100 Hz LDV), 1 = every
-    /// reading alone (the paper). The row sigmas above are per reading.
+    /// reading alone (the paper). The row sigmas above are per reading. At
+    /// most [`MAX_READINGS_PER_UPDATE`].
     pub readings_per_update: u32,
     /// No LDV/NHC update below this speed, m/s.
     pub min_speed_mps: f64,
@@ -114,7 +118,7 @@ impl Default for LdvFilterConfig {
             nhc_sigma_up_mps: NHC_SIGMA_MPS,
             row_noise: RowNoiseConfig::default(),
             gate_nis: 16.27,
-            readings_per_update: 2,
+            readings_per_update: 10,
             min_speed_mps: 0.5,
             zupt_sigma_mps: 2e-3,
             prior: LdvCalibration {

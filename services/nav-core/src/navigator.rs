@@ -16,6 +16,7 @@ use crate::gate_watch::GateWatch;
 use crate::history::History;
 use crate::imu_scale::ImuScale;
 use crate::ins::{check_imu, Ins, Phase};
+use crate::ldv_config::MAX_READINGS_PER_UPDATE;
 use crate::ldv_filter::{Cov8, LdvCounters, LdvFilter, LdvOutcome};
 use crate::ldv_time::ClockEstimate;
 use crate::rotation::euler_from_c_nb;
@@ -84,10 +85,13 @@ impl Navigator {
         l.imu
             .check()
             .map_err(|(field, reason)| NavError::Config { field, reason })?;
-        if !(1..=2).contains(&l.readings_per_update) {
+        if !(1..=MAX_READINGS_PER_UPDATE).contains(&l.readings_per_update) {
             return Err(NavError::Config {
                 field: "ldv.readings_per_update",
-                reason: format!("must be 1 or 2, got {}", l.readings_per_update),
+                reason: format!(
+                    "must be 1 to {MAX_READINGS_PER_UPDATE}, got {}",
+                    l.readings_per_update
+                ),
             });
         }
         if !l.prior.is_finite() {

@@ -6,7 +6,9 @@ use rand_distr::{Distribution, StandardNormal};
 
 /// Residuals of first-order Gauss-Markov noise with correlation time
 /// `tau` at 100 Hz: the factor must come out near `2 tau f - 1`
-/// (the integrated autocorrelation `(1 + rho) / (1 - rho)`).
+/// (the integrated autocorrelation `(1 + rho) / (1 - rho)`). The prior
+/// factor is 1 here: the (L.10e) prior keeps a share of `9 / 209` of the
+/// 20 s scale after its 200 blocks, which is not what this measures.
 fn factor_of(tau: f64) -> f64 {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let mut rn = RowNoise::new(
@@ -14,6 +16,7 @@ fn factor_of(tau: f64) -> f64 {
             window_s: 2000.0,
             block_s: [5.0, 10.0, 20.0],
             block_window_s: [2000.0, 2000.0, 4000.0],
+            prior_factor_nhc: 1.0,
             ..Default::default()
         },
         [0.001; 3],
@@ -316,4 +319,24 @@ fn the_measured_noise_may_go_below_the_configured_down_to_the_floor() {
     let v = variances_after_quiet_rows(d, [0.004, 0.0005, 0.0005]);
     assert!(v[0] > 1.2e-5 && v[0] < 3.0e-5, "lateral {}", v[0]);
     assert_eq!([v[LDV_ROW], v[2]], [floor; 2]);
+}
+
+/// (L.10e) the prior is worth `prior_blocks` blocks of the factor, not of
+/// the power: a row six times quieter than its configured sigma sheds it
+/// as a noisy one does. After 600 s its 8 s factor is under 2; weighed as a
+/// power (the prior's `10 sigma_c^2` against the car's `sigma_c^2 / 36`)
+/// it was 7.96.
+#[test]
+fn a_quiet_row_sheds_the_prior_factor_as_a_noisy_one_does() {
+    let cfg = RowNoiseConfig::default();
+    let mut rn = RowNoise::new(cfg, [0.012; 3]);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    for k in 0..30_000u32 {
+        let g: f64 = StandardNormal.sample(&mut rng);
+        let r = [0.002 * g, 0.0, 0.002 * g];
+        rn.push(f64::from(k) * 0.02, &r, &[0.0; 3], &[2e-4; 3]);
+    }
+    for i in [0, 2] {
+        assert!(rn.factor(i) < 2.0, "row {i}: {}", rn.factor(i));
+    }
 }

@@ -144,6 +144,10 @@ fn queued_ldv_samples_are_used_in_time_order() {
         ins,
         ldv: nav_core::ldv_filter::LdvFilterConfig {
             timing: nav_core::ldv_time::LdvTiming::at_stamp(),
+            // Pairs (L.15b), so that one update and one group cut short fit
+            // in the few readings below (the default's groups of ten are
+            // the same code, unit-tested in `ldv_pair.rs`).
+            readings_per_update: 2,
             ..Default::default()
         },
     })

@@ -37,6 +37,9 @@ fn main() {
     if a.iter().any(|s| s == "nowin") {
         model.timing.ins_window_s = 0.0;
     }
+    if let Some(v) = a.iter().find_map(|s| s.strip_prefix("per=")) {
+        model.readings_per_update = v.parse().expect("readings per update");
+    }
     if a.iter().any(|s| s == "notime") {
         model.timing.estimate = false;
     }
