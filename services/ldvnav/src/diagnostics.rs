@@ -38,6 +38,7 @@ pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
                 "correlation_factor": r.factor[i],
                 "mean_nis": r.mean_nis_row[i],
                 "power_ratio": r.power_ratio[i],
+                "ar2": r.ar[i],
             })
         })
         .collect();
@@ -115,11 +116,13 @@ fn needs(i: usize) -> &'static str {
 #[allow(clippy::needless_range_loop)] // i indexes the report's parallel arrays
 pub fn print_diagnostics(st: &NavigatorState) {
     let r = &st.row_noise;
-    println!("  row noise measured over the drive (L.10a)-(L.10d):");
+    println!(
+        "  row noise measured over the drive (L.10a)-(L.10d), AR(2) of the prewhitening (L.10h):"
+    );
     for i in 0..3 {
         println!(
-            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}  power / assumed {:>6.2}",
-            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i], r.power_ratio[i]
+            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}  power / assumed {:>6.2}  AR {:+.2} {:+.2}",
+            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i], r.power_ratio[i], r.ar[i][0], r.ar[i][1]
         );
     }
     println!(

@@ -273,6 +273,9 @@ impl Aided {
     /// The gated update of one group of readings (L.10c)-(L.13), (L.15b),
     /// and its residuals into the row-noise statistics (L.10d).
     fn fuse(&mut self, g: &Group) -> (Option<XVec>, LdvOutcome) {
+        if self.filt.whitening() {
+            return self.fuse_whitened(g);
+        }
         // (L.10c): each row's white variance times its correlation factor.
         let nz = &self.filt.noise;
         let var_m: [f64; 3] = std::array::from_fn(|i| g.scale * nz.variance(i, g.var_c[i]));
@@ -293,6 +296,35 @@ impl Aided {
             let hph: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)] - var_m[i]);
             let sd: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)]);
             self.filt.noise.push(g.t_s, &r_m.into(), &hph, &sd);
+        }
+        (dx, out)
+    }
+
+    /// [`Aided::fuse`] with the NHC rows prewhitened, eq. (L.10h): the
+    /// update in m axes (the rows' own), each whitened row with the
+    /// measured variance of the whitened residuals (L.10c), which then
+    /// feed the row statistics.
+    fn fuse_whitened(&mut self, g: &Group) -> (Option<XVec>, LdvOutcome) {
+        let ct = g.c_nm.transpose();
+        let (z_m, h_m) = (ct * g.z, ct * g.h);
+        self.filt.gate.note_residual((z_m[1] / g.y_mps).abs());
+        let hph_raw = self.filt.hph_diag(&h_m);
+        let w = self.filt.whiten.whiten(g.t_s, &z_m, &h_m, g.full);
+        let nz = &self.filt.noise;
+        let var_m: [f64; 3] =
+            std::array::from_fn(|i| g.scale * nz.variance(i, g.var_c[i]) * w.var_scale[i]);
+        let r = Mat3::from_diagonal(&Vec3::from(var_m));
+        let (dx, out, s) = self.filt.update(&w.z, &w.h, &r, g.readings);
+        if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
+            self.last_nis = nis;
+        }
+        self.filt
+            .whiten
+            .push(g.t_s, &z_m, &h_m, &hph_raw, dx.as_ref(), g.full);
+        if let (Some(s), true, true) = (s, g.full, w.steady) {
+            let hph: [f64; 3] = std::array::from_fn(|i| s[(i, i)] - var_m[i]);
+            let sd: [f64; 3] = std::array::from_fn(|i| s[(i, i)]);
+            self.filt.noise.push(g.t_s, &w.z.into(), &hph, &sd);
         }
         (dx, out)
     }

@@ -10,6 +10,7 @@ use crate::ldv_meas::HMat;
 use crate::ldv_time::ClockEstimate;
 use crate::propagate::{self, PropWork};
 use crate::row_noise::RowNoise;
+use crate::row_whiten::Whitener;
 use crate::types::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
 
@@ -49,6 +50,8 @@ pub struct LdvFilter {
     work: PropWork,
     /// Measured row noise (L.10a)-(L.10d).
     pub noise: RowNoise,
+    /// The NHC rows' noise model and past updates, for prewhitening (L.10h).
+    pub whiten: Whitener,
     /// Estimated LDV delay and clock rate (L.17).
     pub clock: ClockEstimate,
     /// Gate lock-out watch (L.20).
@@ -141,6 +144,7 @@ impl LdvFilter {
                 ]
                 .map(|s| s / per_update.sqrt()),
             ),
+            whiten: Whitener::new(cfg.row_noise.whiten),
             clock: ClockEstimate {
                 delay_s: cfg.timing.delay_prior_s(),
                 rate: 0.0,
@@ -246,10 +250,24 @@ impl LdvFilter {
         }
     }
 
+    /// Whether the NHC rows are prewhitened (L.10h).
+    pub fn whitening(&self) -> bool {
+        self.cfg.row_noise.enabled && self.cfg.row_noise.whiten.any()
+    }
+
+    /// Diagonal of `H P H^T` for rows `h`, the waiting epochs propagated
+    /// first (as an update does).
+    pub(crate) fn hph_diag(&mut self, h: &HMat) -> [f64; 3] {
+        self.complete_propagation();
+        let u = self.kf.p * h.transpose();
+        std::array::from_fn(|i| h.row(i).dot(&u.column(i).transpose()))
+    }
+
     /// Zero-velocity update: `z = v_n` (the velocity error, less the LDV's
     /// reading at rest, (L.15a)), `H = [0 I 0 ...]`, noise `sigma_mps`.
     pub fn zupt(&mut self, v_n: &Vec3, sigma_mps: f64) -> Option<XVec> {
         self.complete_propagation();
+        self.whiten.restart();
         let mut h = HMat::zeros();
         h.fixed_view_mut::<3, 3>(0, at(idx::VEL))
             .copy_from(&Mat3::identity());
@@ -304,6 +322,7 @@ impl LdvFilter {
     /// readings pass the gate and pull them back.
     fn recover_from_lockout(&mut self) {
         self.counters.lockouts += 1;
+        self.whiten.restart();
         let p = &mut self.kf.p;
         let add = |p: &mut PMat, i: usize, sig: f64| p[(i, i)] += sig * sig;
         // dk: its prior, or twice the scale the block's residuals ask for.

@@ -62,6 +62,7 @@ pub mod propagate;
 pub mod rotation;
 mod row_blocks;
 pub mod row_noise;
+pub mod row_whiten;
 pub mod settings;
 pub mod small_rotation;
 pub mod spec;

@@ -370,7 +370,10 @@ impl Navigator {
                     counters: a.filt.counters,
                     last_nis: a.last_nis,
                     velocity: a.velocity,
-                    row_noise: a.filt.noise.report(),
+                    row_noise: RowNoiseReport {
+                        ar: a.filt.whiten.ar(),
+                        ..a.filt.noise.report()
+                    },
                     clock: a.filt.clock,
                     clock_sigma: a.filt.sigma_time(),
                     gate: a.filt.gate,

@@ -11,6 +11,7 @@
 //! allocation.
 
 use crate::row_blocks::Blocks;
+use crate::row_whiten::WhitenConfig;
 
 /// A row's mean normalised residual, or its measured noise power over the
 /// variance the filter gives it, above this says the car violates the
@@ -70,6 +71,8 @@ pub struct RowNoiseConfig {
     /// Weight of that prior in blocks of each length; they count towards
     /// `min_blocks`.
     pub prior_blocks: u32,
+    /// Prewhitening of the NHC rows (L.10h), when `enabled`.
+    pub whiten: WhitenConfig,
 }
 
 impl Default for RowNoiseConfig {
@@ -85,6 +88,7 @@ impl Default for RowNoiseConfig {
             min_blocks: 10,
             prior_factor_nhc: 10.0,
             prior_blocks: 9,
+            whiten: WhitenConfig::default(),
         }
     }
 }
@@ -107,6 +111,10 @@ pub struct RowNoiseReport {
     pub mean_nis_row: [f64; 3],
     /// Blocks of 1 s (the second length) measured so far.
     pub blocks: u64,
+    /// Each row's AR(2) noise coefficients `(a1, a2)` over consecutive
+    /// updates, as the prewhitening applies them (L.10h); zero where the row
+    /// is not whitened (yet).
+    pub ar: [[f64; 2]; 3],
 }
 
 impl RowNoiseReport {
@@ -264,6 +272,7 @@ impl RowNoise {
             }),
             mean_nis_row: self.nis,
             blocks: self.scales[1].closed(),
+            ar: [[0.0; 2]; 3],
         }
     }
 }

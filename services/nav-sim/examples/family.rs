@@ -111,8 +111,8 @@ fn main() {
                 let cs = r.state.car_sigma;
                 let c = r.state.cal.car_array();
                 println!(
-                    "    rows white {:.4?} m/s factor {:.1?} nis {:.2?} | car states {:?} +/- {:?}",
-                    rn.white_sigma_mps, rn.factor, rn.mean_nis_row, c, cs
+                    "    rows white {:.4?} m/s factor {:.1?} nis {:.2?} ar {:.2?} | car states {:?} +/- {:?}",
+                    rn.white_sigma_mps, rn.factor, rn.mean_nis_row, rn.ar, c, cs
                 );
                 out.lock().unwrap().push(r);
             });
