@@ -38,7 +38,7 @@ pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
                 "correlation_factor": r.factor[i],
                 "mean_nis": r.mean_nis_row[i],
                 "power_ratio": r.power_ratio[i],
-                "ar2": r.ar[i],
+                "ar": &r.ar[i][..r.ar_order],
             })
         })
         .collect();

@@ -372,6 +372,11 @@ impl Navigator {
                     velocity: a.velocity,
                     row_noise: RowNoiseReport {
                         ar: a.filt.whiten.ar(),
+                        ar_order: if a.filt.whitening() {
+                            a.filt.whiten.order()
+                        } else {
+                            0
+                        },
                         ..a.filt.noise.report()
                     },
                     clock: a.filt.clock,

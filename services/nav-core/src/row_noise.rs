@@ -11,7 +11,7 @@
 //! allocation.
 
 use crate::row_blocks::Blocks;
-use crate::row_whiten::WhitenConfig;
+use crate::row_whiten::{WhitenConfig, MAX_ORDER};
 
 /// A row's mean normalised residual, or its measured noise power over the
 /// variance the filter gives it, above this says the car violates the
@@ -111,10 +111,12 @@ pub struct RowNoiseReport {
     pub mean_nis_row: [f64; 3],
     /// Blocks of 1 s (the second length) measured so far.
     pub blocks: u64,
-    /// Each row's AR(2) noise coefficients `(a1, a2)` over consecutive
+    /// Each row's AR noise coefficients `a_1..a_p` over consecutive
     /// updates, as the prewhitening applies them (L.10h); zero where the row
-    /// is not whitened (yet).
-    pub ar: [[f64; 2]; 3],
+    /// is not whitened (yet) and beyond the order.
+    pub ar: [[f64; MAX_ORDER]; 3],
+    /// Order of that model (0: no row whitened).
+    pub ar_order: usize,
 }
 
 impl RowNoiseReport {
@@ -272,7 +274,8 @@ impl RowNoise {
             }),
             mean_nis_row: self.nis,
             blocks: self.scales[1].closed(),
-            ar: [[0.0; 2]; 3],
+            ar: [[0.0; MAX_ORDER]; 3],
+            ar_order: 0,
         }
     }
 }

@@ -3,11 +3,11 @@
 //! transients), and one variance per row cannot be right both for a slow
 //! regressor (the yaw rate of turns, the speed) and for one in the
 //! suspension's band (the roll rate). Each NHC row's noise is modelled as
-//! an AR(2) process over consecutive updates, `n_k = a1 n_{k-1} + a2
-//! n_{k-2} + w_k`, its coefficients from the rows' measured
-//! autocovariance at lags 1 and 2 (Yule-Walker); the update takes the
-//! whitened row `z_k - a1 z_{k-1} - a2 z_{k-2}` with `H_k - a1 H_{k-1} - a2
-//! H_{k-2}` (measurement differencing, Bryson and Henrikson 1968), whose
+//! an AR(p) process over consecutive updates, `n_k = sum_j a_j n_{k-j} +
+//! w_k`, its coefficients from the rows' measured autocovariance at lags
+//! 1..p (Yule-Walker, solved by Durbin-Levinson); the update takes the
+//! whitened row `z_k - sum_j a_j z_{k-j}` with `H_k - sum_j a_j H_{k-j}`
+//! (measurement differencing, Bryson and Henrikson 1968), whose
 //! noise `w_k` is white: each regressor is then weighed by the noise
 //! density at its own frequency. The past rows are kept corrected by the
 //! feedback since (`z_j - H_j dx`), so that they describe the error state of
@@ -16,18 +16,24 @@ use crate::ldv_filter::XVec;
 use crate::ldv_meas::HMat;
 use crate::types::Vec3;
 
+/// Highest order of the rows' AR noise model.
+pub const MAX_ORDER: usize = 8;
+
 /// Settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WhitenConfig {
     /// Which rows (m axes: lateral, forward, vertical) are whitened; the
     /// LDV row's noise is the reading's, white.
     pub rows: [bool; 3],
+    /// Order of the AR model, at most [`MAX_ORDER`].
+    pub order: usize,
     /// Memory of the autocovariance averages, s.
     pub window_s: f64,
     /// Seconds of consecutive updates measured before the rows are
     /// whitened.
     pub min_s: f64,
-    /// Largest lag-1 correlation taken (the AR(2) kept stationary).
+    /// Largest partial correlation (reflection coefficient) taken: the
+    /// model is then stationary and its inverse stable.
     pub max_rho: f64,
     /// A gap longer than this between two updates restarts the rows'
     /// history, s.
@@ -38,6 +44,7 @@ impl Default for WhitenConfig {
     fn default() -> Self {
         Self {
             rows: [true, false, true],
+            order: 2,
             window_s: 120.0,
             min_s: 60.0,
             max_rho: 0.98,
@@ -68,28 +75,40 @@ pub struct Whitened {
     pub z: Vec3,
     /// Jacobian.
     pub h: HMat,
-    /// Each row's variance over its steady innovation variance `s_w^2`:
-    /// 1 in steady state, `c0 / s_w^2` for the first update of a history
-    /// and `c0 (1 - rho1^2) / s_w^2` for the second (the AR(2) process's
-    /// exact innovations, Durbin-Levinson).
+    /// Each row's variance over its steady innovation variance: 1 in
+    /// steady state; with `q < p` past updates the order-`q` predictor's
+    /// (the AR process's exact innovations, Durbin-Levinson).
     pub var_scale: [f64; 3],
     /// Whether every whitened row is in steady state (its residual then
     /// feeds the row statistics of (L.10a)-(L.10f)).
     pub steady: bool,
 }
 
-/// The rows' AR(2) noise model and their past updates.
+/// The predictors of every order `m <= p` of one row (Durbin-Levinson):
+/// `phi[m][j]` the weight of lag `j + 1`, `v[m]` the innovation variance
+/// over `c0`.
+#[derive(Debug, Clone, Copy)]
+pub struct Predictors {
+    /// Order of the model.
+    pub p: usize,
+    /// Coefficients by order.
+    pub phi: [[f64; MAX_ORDER]; MAX_ORDER + 1],
+    /// Innovation variance over `c0` by order.
+    pub v: [f64; MAX_ORDER + 1],
+}
+
+/// The rows' AR noise model and their past updates.
 #[derive(Debug, Clone)]
 pub struct Whitener {
     cfg: WhitenConfig,
     /// Past raw rows, newest first, corrected by the feedback since.
-    past_z: [Vec3; 2],
-    past_h: [HMat; 2],
-    /// Past updates held (0-2).
+    past_z: [Vec3; MAX_ORDER],
+    past_h: [HMat; MAX_ORDER],
+    /// Past updates held (0 to the order).
     n_past: usize,
     last_t: f64,
-    /// Averages of `r_k r_{k-j} - hph_k`, `j = 0, 1, 2`, per row.
-    c: [[f64; 3]; 3],
+    /// Averages of `r_k r_{k-j} - hph_k`, `j = 0..=p`, per row.
+    c: [[f64; 3]; MAX_ORDER + 1],
     /// Seconds of consecutive updates in the averages.
     seen_s: f64,
 }
@@ -98,12 +117,15 @@ impl Whitener {
     /// New, with nothing measured.
     pub fn new(cfg: WhitenConfig) -> Self {
         Self {
-            cfg,
-            past_z: [Vec3::zeros(); 2],
-            past_h: [HMat::zeros(); 2],
+            cfg: WhitenConfig {
+                order: cfg.order.clamp(1, MAX_ORDER),
+                ..cfg
+            },
+            past_z: [Vec3::zeros(); MAX_ORDER],
+            past_h: [HMat::zeros(); MAX_ORDER],
             n_past: 0,
             last_t: f64::NAN,
-            c: [[0.0; 3]; 3],
+            c: [[0.0; 3]; MAX_ORDER + 1],
             seen_s: 0.0,
         }
     }
@@ -114,27 +136,47 @@ impl Whitener {
         self.n_past = 0;
     }
 
-    /// Row `i`'s AR(2) coefficients and its lag correlations `(a1, a2,
-    /// rho1, rho2)`; zero before `min_s` of updates or when off.
-    pub fn coefficients(&self, i: usize) -> (f64, f64, f64, f64) {
+    /// Row `i`'s predictors from its measured autocovariance
+    /// (Durbin-Levinson, each reflection coefficient within `max_rho`);
+    /// `None` before `min_s` of updates, for a row not whitened or one
+    /// without measured noise.
+    pub fn predictors(&self, i: usize) -> Option<Predictors> {
         let c0 = self.c[0][i];
         if !self.cfg.rows[i] || self.seen_s < self.cfg.min_s || c0 <= 0.0 {
-            return (0.0, 0.0, 0.0, 0.0);
+            return None;
         }
-        let m = self.cfg.max_rho;
-        let r1 = (self.c[1][i] / c0).clamp(-m, m);
-        // A valid autocorrelation has rho2 in [2 rho1^2 - 1, 1].
-        let r2 = (self.c[2][i] / c0).clamp(2.0 * r1 * r1 - 1.0, m);
-        let d = 1.0 - r1 * r1;
-        (r1 * (1.0 - r2) / d, (r2 - r1 * r1) / d, r1, r2)
+        let p = self.cfg.order;
+        let rho = |k: usize| self.c[k][i] / c0;
+        let mut out = Predictors {
+            p,
+            phi: [[0.0; MAX_ORDER]; MAX_ORDER + 1],
+            v: [1.0; MAX_ORDER + 1],
+        };
+        for m in 1..=p {
+            let prev = out.phi[m - 1];
+            let acc: f64 = (1..m).map(|j| prev[j - 1] * rho(m - j)).sum();
+            let kappa = ((rho(m) - acc) / out.v[m - 1]).clamp(-self.cfg.max_rho, self.cfg.max_rho);
+            for j in 1..m {
+                out.phi[m][j - 1] = prev[j - 1] - kappa * prev[m - j - 1];
+            }
+            out.phi[m][m - 1] = kappa;
+            out.v[m] = out.v[m - 1] * (1.0 - kappa * kappa);
+        }
+        Some(out)
     }
 
-    /// Every row's `(a1, a2)` as applied.
-    pub fn ar(&self) -> [[f64; 2]; 3] {
-        std::array::from_fn(|i| {
-            let (a1, a2, _, _) = self.coefficients(i);
-            [a1, a2]
-        })
+    /// Order of the model (0 when no row is whitened).
+    pub fn order(&self) -> usize {
+        if self.cfg.any() {
+            self.cfg.order
+        } else {
+            0
+        }
+    }
+
+    /// Every row's AR coefficients as applied (zero where not whitened).
+    pub fn ar(&self) -> [[f64; MAX_ORDER]; 3] {
+        std::array::from_fn(|i| self.predictors(i).map_or([0.0; MAX_ORDER], |q| q.phi[q.p]))
     }
 
     /// The whitened rows of an update at `t_s` with raw residual `z` and
@@ -150,22 +192,18 @@ impl Whitener {
         let mut var_scale = [1.0; 3];
         let mut steady = true;
         for i in 0..3 {
-            let (a1, a2, r1, r2) = self.coefficients(i);
-            if a1 == 0.0 && a2 == 0.0 {
+            let Some(q) = self.predictors(i) else {
                 continue;
-            }
-            // Innovation variances of the AR(2) over c0: the first sample's
-            // 1, the second's 1 - rho1^2, then 1 - a1 rho1 - a2 rho2.
-            let steady_var = (1.0 - a1 * r1 - a2 * r2).max(1e-6);
-            let (b1, b2, v) = match n {
-                0 => (0.0, 0.0, 1.0),
-                1 => (r1, 0.0, 1.0 - r1 * r1),
-                _ => (a1, a2, steady_var),
             };
-            steady &= n >= 2;
-            var_scale[i] = v / steady_var;
-            zw[i] -= b1 * self.past_z[0][i] + b2 * self.past_z[1][i];
-            let row = h.row(i) - self.past_h[0].row(i) * b1 - self.past_h[1].row(i) * b2;
+            let m = n.min(q.p);
+            steady &= m == q.p;
+            var_scale[i] = q.v[m] / q.v[q.p].max(1e-12);
+            let mut row = h.row(i).into_owned();
+            for j in 0..m {
+                let b = q.phi[m][j];
+                zw[i] -= b * self.past_z[j][i];
+                row -= self.past_h[j].row(i) * b;
+            }
             hw.set_row(i, &row);
         }
         Whitened {
@@ -191,20 +229,21 @@ impl Whitener {
         dx: Option<&XVec>,
         consecutive: bool,
     ) {
+        let p = self.cfg.order;
         let dt = t_s - self.last_t;
         let n = if consecutive && dt.abs() <= self.cfg.max_gap_s {
             self.n_past
         } else {
             0
         };
-        if n == 2 && dt > 0.0 {
+        if n == p && dt > 0.0 {
             // A running mean until the window is full, then the moving one.
             self.seen_s += dt;
             let a = (dt / self.seen_s.min(self.cfg.window_s)).min(1.0);
             for i in 0..3 {
-                let lag = [z[i], self.past_z[0][i], self.past_z[1][i]];
-                for (c, l) in self.c.iter_mut().zip(lag) {
-                    c[i] += a * ((z[i] * l - hph[i]) - c[i]);
+                for k in 0..=p {
+                    let lag = if k == 0 { z[i] } else { self.past_z[k - 1][i] };
+                    self.c[k][i] += a * ((z[i] * lag - hph[i]) - self.c[k][i]);
                 }
             }
         }
@@ -215,11 +254,14 @@ impl Whitener {
         };
         // The past rows and this one as the error state of after the
         // feedback sees them: z - H dx.
-        self.past_z[1] = self.past_z[0] - self.past_h[0] * dx;
-        self.past_h[1] = self.past_h[0];
+        let keep = n.min(p - 1);
+        for j in (0..keep).rev() {
+            self.past_z[j + 1] = self.past_z[j] - self.past_h[j] * dx;
+            self.past_h[j + 1] = self.past_h[j];
+        }
         self.past_z[0] = z - h * dx;
         self.past_h[0] = *h;
-        self.n_past = (n + 1).min(2);
+        self.n_past = keep + 1;
     }
 }
 

@@ -67,6 +67,14 @@ fn main() {
         // imu 0: without the IMU states (L.21), for probing.
         base.imu = nav_core::imu_scale::ImuSpec::off();
     }
+    if let Ok(n) = get("worder", "").parse::<usize>() {
+        // worder N: the order of the NHC rows' AR noise model (L.10h).
+        base.row_noise.whiten.order = n;
+    }
+    if get("whiten", "1") == "0" {
+        // whiten 0: the NHC rows not prewhitened (L.10h), for probing.
+        base.row_noise.whiten = nav_core::row_whiten::WhitenConfig::off();
+    }
     if let Ok(n) = get("per", "").parse::<u32>() {
         base.readings_per_update = n;
     }
@@ -112,7 +120,7 @@ fn main() {
                 let c = r.state.cal.car_array();
                 println!(
                     "    rows white {:.4?} m/s factor {:.1?} nis {:.2?} ar {:.2?} | car states {:?} +/- {:?}",
-                    rn.white_sigma_mps, rn.factor, rn.mean_nis_row, rn.ar, c, cs
+                    rn.white_sigma_mps, rn.factor, rn.mean_nis_row, &rn.ar.map(|a| a[..rn.ar_order].to_vec()), c, cs
                 );
                 out.lock().unwrap().push(r);
             });
