@@ -19,10 +19,10 @@ pub mod velocity_flags {
     pub const ZUPT: u32 = 1 << 4;
     /// Below the minimum speed for an update.
     pub const LOW_SPEED: u32 = 1 << 5;
-    /// Held for the next reading: the two are fused in one update
-    /// (docs/ldv-filter.md (L.15b)), and that one's flags say how it went;
-    /// if no partner comes in 40 ms it is fused alone (counted in the
-    /// status's updates or gated only).
+    /// Held for the next readings: ten are fused in one update
+    /// (docs/ldv-filter.md (L.15b)), and the tenth's flags say how it went;
+    /// if the next does not come in 40 ms the held ones are fused as they
+    /// are (counted in the status's updates or gated only).
     pub const HELD: u32 = 1 << 6;
 }
 

@@ -186,8 +186,9 @@ pub enum LdvOutcome {
     Late,
     /// Received during alignment: not used.
     Aligning,
-    /// Held for the next reading: the two are fused together in one update,
-    /// eq. (L.15b) (or it alone, if no partner comes in time).
+    /// Held for the next readings: an update's readings are fused together,
+    /// eq. (L.15b) (or those held as they are, if the next does not come in
+    /// time).
     Held,
 }
 

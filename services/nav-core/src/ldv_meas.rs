@@ -15,7 +15,7 @@ use nalgebra::SMatrix;
 /// Time constants of the lagged slip basis, s (L.3a): with the direct
 /// term they span the first-order lags of 0.05-0.5 s to about 2 % of the
 /// slip (docs/ldv-filter.md, "The car states").
-pub const SLIP_BASIS_S: [f64; 2] = [0.15, 0.5];
+pub const SLIP_BASIS_S: [f64; 2] = [0.18, 0.45];
 
 /// Time constants of the pitch basis, s (L.3a): the first smooths the
 /// forward acceleration of the compliance term, the other two carry the

@@ -60,7 +60,9 @@ fn realistic_model_is_right_and_honest_across_the_family() {
     // Every quantity, the vertical lever arms included: they were guarded
     // at 2.0 (mean z^2 1.50-1.56) until the rows' noise was measured at the
     // suspension's band too (L.10f); 1.41 and 1.43 then, 1.42 and 1.45 with
-    // the body's rate against the road (L.3c) and O_g's squat input (L.3b).
+    // the body's rate against the road (L.3c) and O_g's squat input (L.3b),
+    // 1.45 and 1.47 with ten readings per update (L.15b) and the prewhitened
+    // NHC rows (L.10h).
     for i in 0..9 {
         if v.mean_z2[i] > 1.5 {
             bad.push(format!(

@@ -30,6 +30,10 @@ fn main() {
             "nocamber" => d.road.camber_rms_rad = 0.0,
             "noheave" => d.road.heave_rms_mps = 0.0,
             "nolat" => d.road.lateral_rms_mps = 0.0,
+            w if w.starts_with("lat=") => {
+                d.road.lateral_rms_mps = w[4..].parse().expect("lat=M_PER_S")
+            }
+            w if w.starts_with("lag=") => d.slip_lag_s = w[4..].parse().expect("lag=SECONDS"),
             "norr" => {
                 d.road.roll_rms_rad = 0.0;
                 d.road.pitch_rms_rad = 0.0
@@ -100,6 +104,12 @@ fn main() {
             if what.contains("notime") {
                 c.timing.estimate = false;
                 c.timing.ins_window_s = 0.0;
+            }
+            if what.contains("nowhiten") {
+                c.row_noise.whiten = nav_core::row_whiten::WhitenConfig::off();
+            }
+            if what.contains("per2") {
+                c.readings_per_update = 2;
             }
             if what.contains("noimustates") {
                 c.imu = nav_core::imu_scale::ImuSpec::off();
