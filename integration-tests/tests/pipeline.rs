@@ -77,8 +77,9 @@ fn whole_pipeline_on_a_short_drive() {
         "velocity {} vs {after} readings",
         n[3]
     );
-    // (L.15b) the default model fuses readings in pairs: the first of a
-    // pair is HELD, the second says how the update went.
+    // (L.15b) the default model fuses ten readings per update: the first
+    // nine are HELD, the tenth says how the update went (a group cut short
+    // at a stop leaves a few HELD without one).
     let flagged = |f: u32| {
         log.records
             .iter()
@@ -90,7 +91,8 @@ fn whole_pipeline_on_a_short_drive() {
         flagged(velocity_flags::HELD),
     );
     assert!(
-        (updated + held) as f64 > 0.8 * n[3] as f64 && updated as f64 > 0.4 * n[3] as f64,
+        (updated + held) as f64 > 0.8 * n[3] as f64
+            && (8.5 * updated as f64..9.2 * updated as f64).contains(&(held as f64)),
         "{updated} updated and {held} held of {}",
         n[3]
     );

@@ -270,7 +270,9 @@ fn ldv_dropouts_and_outlier_bursts_do_not_move_the_calibration() {
     let before = r.f.state().unwrap();
     let (invalid, rejected) = (r.f.counters.invalid, r.f.filter_counters().rejected);
     // 3 s of dropout (low Doppler signal at speed: refused), then 0.5 s of
-    // readings 30 % high (the beam on a moving surface): gated.
+    // readings 30 % high (the beam on a moving surface): gated. Then 0.2 s
+    // of good readings, so that the outliers still held for their update
+    // (ten readings per update, (L.15b)) are fused too.
     let rr = rec();
     for (n, edit) in [
         (
@@ -278,6 +280,7 @@ fn ldv_dropouts_and_outlier_bursts_do_not_move_the_calibration() {
             (|l: &mut LdvSample| l.flags |= ldv_flags::LOW_SIGNAL) as fn(&mut LdvSample),
         ),
         (100, |l: &mut LdvSample| l.speed_mps *= 1.3),
+        (40, |_: &mut LdvSample| {}),
     ] {
         for _ in 0..n {
             let s = common::imu_msg(rr, k, T0_US);

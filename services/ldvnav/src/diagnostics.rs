@@ -117,12 +117,16 @@ fn needs(i: usize) -> &'static str {
 pub fn print_diagnostics(st: &NavigatorState) {
     let r = &st.row_noise;
     println!(
-        "  row noise measured over the drive (L.10a)-(L.10d), AR(2) of the prewhitening (L.10h):"
+        "  row noise measured over the drive (L.10a)-(L.10d), after the prewhitening (L.10h) with its AR coefficients:"
     );
     for i in 0..3 {
+        let ar: Vec<String> = r.ar[i][..r.ar_order]
+            .iter()
+            .map(|a| format!("{a:+.2}"))
+            .collect();
         println!(
-            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}  power / assumed {:>6.2}  AR {:+.2} {:+.2}",
-            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i], r.power_ratio[i], r.ar[i][0], r.ar[i][1]
+            "    {:<14} white {:>7.4} m/s  correlation factor {:>6.1}  mean NIS {:>5.2}  power / assumed {:>6.2}  AR [{}]",
+            ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i], r.power_ratio[i], ar.join(" ")
         );
     }
     println!(
