@@ -42,9 +42,9 @@ pub struct LdvFilterConfig {
     pub row_noise: RowNoiseConfig,
     /// NIS gate (chi-square, 3 dof); 16.27 = 99.9 %.
     pub gate_nis: f64,
-    /// Moving LDV readings per update, eq. (L.15b): 2 = each update the
-    /// mean of two consecutive readings (50 Hz at a 100 Hz LDV), 1 = every
-    /// reading alone (the paper). The row sigmas above are per reading. At
+    /// Moving LDV readings per update, eq. (L.15b): 10 = each update the
+    /// mean of ten consecutive readings (10 Hz at a 100 Hz LDV, the
+    /// realistic model), 1 = every reading alone (the paper). The row sigmas above are per reading. At
     /// most [`MAX_READINGS_PER_UPDATE`].
     pub readings_per_update: u32,
     /// No LDV/NHC update below this speed, m/s.

@@ -20,8 +20,8 @@ pub use crate::propagate::PMat;
 /// Covariance of the 8 calibration states.
 pub type Cov8 = SMatrix<f64, { idx::N_CAL }, { idx::N_CAL }>;
 
-/// Most IMU epochs propagated as one interval, eq. (L.11p): 20 ms at 200 Hz,
-/// one LDV update's interval at 50 Hz (L.15b).
+/// Most IMU epochs propagated as one interval, eq. (L.11p): 20 ms at 200 Hz
+/// (an update of ten readings at 100 Hz, (L.15b), waits for five of them).
 pub const MAX_EPOCHS_AT_ONCE: u32 = 4;
 
 pub use crate::ldv_config::{

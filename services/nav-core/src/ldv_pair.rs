@@ -1,11 +1,12 @@
-//! Two LDV readings per update, eq. (L.15b) of `docs/ldv-filter.md`: a
-//! moving reading's measurement (residual, Jacobian, configured noise) is held
-//! until the next one, and the update takes their mean. The NHC rows'
-//! noise is correlated over 50 ms or more and the INS windows of two
-//! readings 10 ms apart overlap, so the pair carries nearly the
-//! information of its two readings, for half the covariance work. A
-//! reading whose partner does not come in time is fused alone, with the
-//! variance of one reading. Pure, fixed-size, no allocation.
+//! Several LDV readings per update (ten in the realistic model), eq. (L.15b)
+//! of `docs/ldv-filter.md`: a moving reading's measurement (residual,
+//! Jacobian, configured noise) is held and summed with the next ones, and
+//! the update takes their mean. Over 0.1 s the mean is a boxcar on both the
+//! lever arms' regressor (the gyro rate) and the residual, so the IMU
+//! case's vibration (5-60 Hz), which is in both, no longer biases the lever
+//! arms (an error in variables); the body's own motion below 2 Hz passes.
+//! Held readings whose next one does not come in time are fused as they
+//! are, with the variance of their number. Pure, fixed-size, no allocation.
 use crate::ldv_meas::HMat;
 use crate::types::{Mat3, Vec3};
 

@@ -1,9 +1,10 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per 1|2] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
 //! (`nhc`: the NHC rows' configured sigma, the start of (L.10e), `nhclat` the lateral row's alone,
 //! `nhcmin` their smallest measured sigma over it (L.10c); `per`: readings per update,
-//! (L.15b); default the model's; `car 0` / `imu 0` / `time 0`: without the car / IMU / time states; `rollaxis`: the
+//! (L.15b); default the model's; `worder`: the order of the NHC rows' AR noise model, `whiten 0`:
+//! the rows not prewhitened (L.10h); `car 0` / `imu 0` / `time 0`: without the car / IMU / time states; `rollaxis`: the
 //! roll axis depth's prior mean, `rollright` the sigma of its offset to the right; for probing).
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};

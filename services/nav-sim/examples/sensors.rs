@@ -1,9 +1,10 @@
 //! Real sensors and clocks, one variant per effect (issue 15's table):
 //! `cargo run --release -p nav-sim --example sensors -- <ideal|realistic>
-//! <effects> <first seed> <runs> [paper] [tier] [ppm=X] [latency=MS] [window=MS]`,
+//! <effects> <first seed> <runs> [paper] [tier] [ppm=X] [latency=MS] [window=MS] [per=N]`,
 //! effects `none`, `all` or a comma list of `vibration, sways, imu, ldv,
 //! clock`; `ppm`, `latency`, `window` set the IMU crystal's rate and the
-//! LDV's latency and averaging window instead of drawing them. One line per
+//! LDV's latency and averaging window instead of drawing them, `per` the
+//! readings per update (L.15b). One line per
 //! run and the verdict of the Monte-Carlo rules.
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength};
