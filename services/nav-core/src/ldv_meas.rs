@@ -13,8 +13,8 @@ use crate::types::{Mat3, Vec3};
 use nalgebra::SMatrix;
 
 /// Time constants of the lagged slip basis, s (L.3a): with the direct
-/// term they span the first-order lags of 0.05-0.5 s to about 2 % of the
-/// slip (docs/ldv-filter.md, "The car states").
+/// term they span the first-order lags of 0.05-0.5 s to 1.6 % of the slip
+/// at most, the minimax pair over that range (docs/ldv-filter.md (L.3a)).
 pub const SLIP_BASIS_S: [f64; 2] = [0.18, 0.45];
 
 /// Time constants of the pitch basis, s (L.3a): the first smooths the
