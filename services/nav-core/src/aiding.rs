@@ -286,18 +286,31 @@ impl Aided {
         // lock-out watch's recovery.
         self.filt.gate.note_residual((r_m[1] / g.y_mps).abs());
         let (dx, out, s) = self.filt.update(&g.z, &g.h, &r, g.readings);
-        if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
+        let s_m = s.filter(|_| g.full).map(|s| ct * s * g.c_nm);
+        self.record(g.t_s, &out, s_m.as_ref(), &r_m, &var_m);
+        (dx, out)
+    }
+
+    /// After an update: its NIS, and (L.10d) the rows' residuals `r_m` and
+    /// the state part of their variance (m axes, from the innovation
+    /// covariance `s_m` less the rows' `var_m`) into the noise statistics,
+    /// when `s_m` is given (a full update).
+    fn record(
+        &mut self,
+        t_s: f64,
+        out: &LdvOutcome,
+        s_m: Option<&Mat3>,
+        r_m: &Vec3,
+        var_m: &[f64; 3],
+    ) {
+        if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = *out {
             self.last_nis = nis;
         }
-        if let (Some(s), true) = (s, g.full) {
-            // (L.10d): the rows' residuals and the state part of their
-            // variance, in m axes, feed the noise statistics.
-            let s_m = ct * s * g.c_nm;
+        if let Some(s_m) = s_m {
             let hph: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)] - var_m[i]);
             let sd: [f64; 3] = std::array::from_fn(|i| s_m[(i, i)]);
-            self.filt.noise.push(g.t_s, &r_m.into(), &hph, &sd);
+            self.filt.noise.push(t_s, &(*r_m).into(), &hph, &sd);
         }
-        (dx, out)
     }
 
     /// [`Aided::fuse`] with the NHC rows prewhitened, eq. (L.10h): the
@@ -315,17 +328,12 @@ impl Aided {
             std::array::from_fn(|i| g.scale * nz.variance(i, g.var_c[i]) * w.var_scale[i]);
         let r = Mat3::from_diagonal(&Vec3::from(var_m));
         let (dx, out, s) = self.filt.update(&w.z, &w.h, &r, g.readings);
-        if let LdvOutcome::Updated { nis } | LdvOutcome::Gated { nis } = out {
-            self.last_nis = nis;
-        }
         self.filt
             .whiten
             .push(g.t_s, &z_m, &h_m, &hph_raw, dx.as_ref(), g.full);
-        if let (Some(s), true, true) = (s, g.full, w.steady) {
-            let hph: [f64; 3] = std::array::from_fn(|i| s[(i, i)] - var_m[i]);
-            let sd: [f64; 3] = std::array::from_fn(|i| s[(i, i)]);
-            self.filt.noise.push(g.t_s, &w.z.into(), &hph, &sd);
-        }
+        // Only steady whitened rows describe the statistics' noise.
+        let s_m = s.filter(|_| g.full && w.steady);
+        self.record(g.t_s, &out, s_m.as_ref(), &w.z, &var_m);
         (dx, out)
     }
 
