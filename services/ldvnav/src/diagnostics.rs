@@ -17,6 +17,8 @@ pub const CAR_STATE_NAMES: [&str; nav_core::idx::N_CAR] = [
     "pitch_slow_rad_per_mps2",
     "roll_gain_rad_per_mps2",
     "roll_axis_right_m",
+    "slip_dist_short_rad_per_mps2",
+    "slip_dist_long_rad_per_mps2",
 ];
 
 /// Rows of the measurement in m axes.

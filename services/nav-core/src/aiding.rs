@@ -11,8 +11,8 @@ use crate::history::History;
 use crate::idx;
 use crate::ldv_filter::{LdvFilter, LdvOutcome, XVec};
 use crate::ldv_meas::{
-    accel_of_og_m, measure_with, misalignment, set_time_columns, MeasInput, PITCH_BASIS_S,
-    PITCH_INPUT_S, SLIP_BASIS_S,
+    accel_of_og_m, measure_with, misalignment, set_time_columns, slip_relax_taus, MeasInput,
+    PITCH_BASIS_S, PITCH_INPUT_S, SLIP_BASIS_S, SLIP_RELAX_INPUT_S,
 };
 use crate::ldv_pair::{Group, Held, Reading};
 use crate::mech::Strapdown;
@@ -67,6 +67,10 @@ pub(crate) struct Aided {
     pub(crate) last_nis: f64,
     pub(crate) velocity: CompensatedVelocity,
     pub(crate) lat_lp: LowPasses<2>,
+    /// The lateral acceleration's input low-pass of the slip basis over
+    /// distance, and those low-passes (L.3a).
+    pub(crate) lat_in: LowPasses<1>,
+    pub(crate) lat_dist: LowPasses<2>,
     pub(crate) fwd_lp: LowPasses<3>,
     /// The forward acceleration's input low-pass of the pitch basis (L.3b).
     pub(crate) fwd_in: LowPasses<1>,
@@ -168,7 +172,11 @@ impl Aided {
         };
         let v_g_fwd =
             l.speed_mps / (1.0 + cal.dk) - (w_em_m[2] * cal.l_mg_x - w_em_m[0] * cal.l_mg_z);
-        let accel_lat_lp_mps2 = a.lat_lp.push(tau, v_g_fwd * w_em_m[2], &SLIP_BASIS_S);
+        let a_lat = v_g_fwd * w_em_m[2];
+        let [a1, a2] = a.lat_lp.push(tau, a_lat, &SLIP_BASIS_S);
+        let a_in = a.lat_in.push(tau, a_lat, &[SLIP_RELAX_INPUT_S])[0];
+        let [b1, b2] = a.lat_dist.push(tau, a_in, &slip_relax_taus(v_g_fwd));
+        let accel_lat_lp_mps2 = [a1, a2, b1, b2];
         // (L.3b) the realistic model's pitch input first passes a low-pass of
         // PITCH_INPUT_S: what the IMU measures at 1-2 Hz is mostly the
         // body's own pitch oscillation about its pitch centre (road), whose

@@ -41,9 +41,11 @@ pub struct LdvCalibration {
     pub slip: f64,
     /// Body pitch against the road per forward acceleration, rad per m/s^2.
     pub pitch_c: f64,
-    /// Slip gain through the 0.15 s low-pass, rad per m/s^2 (L.3a).
+    /// Slip gain through the first low-pass of
+    /// [`crate::ldv_meas::SLIP_BASIS_S`], rad per m/s^2 (L.3a).
     pub slip_mid: f64,
-    /// Slip gain through the 0.5 s low-pass, rad per m/s^2 (L.3a).
+    /// Slip gain through the second low-pass of
+    /// [`crate::ldv_meas::SLIP_BASIS_S`], rad per m/s^2 (L.3a).
     pub slip_slow: f64,
     /// Pitch gain through the 0.05 s low-pass, rad per m/s^2 (L.3a).
     pub pitch_mid: f64,
@@ -57,12 +59,15 @@ pub struct LdvCalibration {
     pub roll_gain: f64,
     /// Roll axis to the right of O_g, m (L.3a).
     pub roll_axis_right: f64,
+    /// Slip gains through the low-passes over the distances
+    /// [`crate::ldv_meas::SLIP_RELAX_M`] rolled, rad per m/s^2 (L.3a).
+    pub slip_dist: [f64; 2],
 }
 
 impl LdvCalibration {
     /// The car states in [`crate::idx::CAR`] order: slip, pitch compliance,
     /// slip mid, roll axis, pitch centre, pitch mid, slip slow, pitch slow,
-    /// roll gain, roll axis right.
+    /// roll gain, roll axis right, the two slips over distance.
     pub fn car_array(&self) -> [f64; crate::idx::N_CAR] {
         [
             self.slip,
@@ -75,13 +80,15 @@ impl LdvCalibration {
             self.pitch_slow,
             self.roll_gain,
             self.roll_axis_right,
+            self.slip_dist[0],
+            self.slip_dist[1],
         ]
     }
 
-    /// Steady-state slip angle per lateral acceleration (all three slip
+    /// Steady-state slip angle per lateral acceleration (all four slip
     /// gains), rad per m/s^2.
     pub fn slip_total(&self) -> f64 {
-        self.slip + self.slip_mid + self.slip_slow
+        self.slip + self.slip_mid + self.slip_slow + self.slip_dist[0] + self.slip_dist[1]
     }
 
     /// The 8 paper parameters in state order `[phi_x, phi_z, dk, l_bg(3), l_mg_x, l_mg_z]`.
@@ -131,6 +138,12 @@ pub struct CalibrationSigma {
     pub pitch_c: f64,
     /// Each lagged slip gain, rad per m/s^2 (car states).
     pub slip_lagged: f64,
+    /// Each slip gain over distance, rad per m/s^2 (car states). 0 by
+    /// default: the slip's lag is taken as fixed in time only. With them
+    /// (0.5 deg per m/s^2) a car whose slip lags over a distance rolled is
+    /// calibrated honestly, but one real-sensor seed with the IMU case's
+    /// vibration breaks (docs/ldv-filter.md (L.3a)): not yet the default.
+    pub slip_dist: f64,
     /// Each lagged pitch gain, rad per m/s^2 (car states).
     pub pitch_lagged: f64,
     /// Roll axis depth below O_g, m (car states): the spread of real cars,
@@ -154,6 +167,7 @@ impl Default for CalibrationSigma {
             slip: 0.5f64.to_radians(),
             pitch_c: 1.0f64.to_radians(),
             slip_lagged: 0.5f64.to_radians(),
+            slip_dist: 0.0,
             pitch_lagged: 0.5f64.to_radians(),
             roll_axis: ROLL_AXIS_PRIOR.1,
             pitch_centre: 2.0,

@@ -131,7 +131,7 @@ impl DeadReckoner {
                         w_ie_n: w_ie,
                         reading_mps: y,
                         accel_fwd_mps2: 0.0,
-                        accel_lat_lp_mps2: [0.0; 2],
+                        accel_lat_lp_mps2: [0.0; 4],
                         accel_fwd_lp_mps2: [0.0; 2],
                     },
                     &self.cal,

@@ -44,8 +44,8 @@ pub const SLIP: usize = 23;
 /// Optional suspension state: body pitch against the road per forward
 /// acceleration (rad per m/s^2).
 pub const PITCH_C: usize = 24;
-/// Car state: slip gain on the lateral acceleration through the 0.15 s
-/// low-pass (rad per m/s^2), eq. (L.3a).
+/// Car state: slip gain on the lateral acceleration through the first
+/// low-pass of [`crate::ldv_meas::SLIP_BASIS_S`] (rad per m/s^2), eq. (L.3a).
 pub const SLIP_MID: usize = 25;
 /// Car state: roll axis below O_g (m), eq. (L.3a).
 pub const ROLL_AXIS: usize = 26;
@@ -54,8 +54,8 @@ pub const PITCH_CTR: usize = 27;
 /// Car state: pitch gain on the forward acceleration through the 0.05 s
 /// low-pass (rad per m/s^2), eq. (L.3a).
 pub const PITCH_MID: usize = 28;
-/// Car state: slip gain on the lateral acceleration through the 0.5 s
-/// low-pass (rad per m/s^2), eq. (L.3a).
+/// Car state: slip gain on the lateral acceleration through the second
+/// low-pass of [`crate::ldv_meas::SLIP_BASIS_S`] (rad per m/s^2), eq. (L.3a).
 pub const SLIP_SLOW: usize = 29;
 /// Car state: pitch gain on the forward acceleration through the 0.2 s
 /// low-pass (rad per m/s^2), eq. (L.3a).
@@ -65,31 +65,37 @@ pub const PITCH_SLOW: usize = 30;
 pub const ROLL_GAIN: usize = 31;
 /// Car state: roll axis to the right of O_g (m), eq. (L.3a).
 pub const ROLL_AXIS_Y: usize = 32;
+/// Car states: slip gains on the lateral acceleration through the low-passes
+/// over the distances [`crate::ldv_meas::SLIP_RELAX_M`] rolled (rad per
+/// m/s^2): the lag of a tyre's relaxation length, shorter the faster the
+/// car, eq. (L.3a).
+pub const SLIP_DIST: Range<usize> = 33..35;
 /// Time state: delay of an LDV reading's window centre behind its stamp at
 /// the start of navigation (s), eq. (L.17).
-pub const DELAY: usize = 33;
+pub const DELAY: usize = 35;
 /// Time state: rate of that delay, the IMU-to-LDV clock rate (s/s), eq. (L.17).
-pub const CLOCK_RATE: usize = 34;
+pub const CLOCK_RATE: usize = 36;
 /// The time states.
-pub const TIME: Range<usize> = 33..35;
+pub const TIME: Range<usize> = 35..37;
 /// IMU states, eq. (L.21)-(L.22): vertical gyro scale factor, yaw rate into
 /// the right and forward gyros, right accelerometer scale factor, forward
 /// specific force into the right accelerometer
 /// ([`crate::imu_scale::ImuScale`] order).
-pub const IMU_SF: Range<usize> = 35..40;
+pub const IMU_SF: Range<usize> = 37..42;
 /// Number of IMU states.
 pub const N_IMU_SF: usize = 5;
 /// Total number of states of the calibration filter: the paper's 23 plus the
-/// ten car states, the two time states and the six IMU states (an option
+/// twelve car states, the two time states and the five IMU states (an option
 /// that is off keeps zero variance and no H entries, so the filter is then
 /// the paper's 23-state one).
-pub const N: usize = 40;
+pub const N: usize = 42;
 /// The car states (slip, pitch compliance, slip mid, roll axis, pitch
-/// centre, pitch mid, slip slow, pitch slow, roll gain, roll axis right),
+/// centre, pitch mid, slip slow, pitch slow, roll gain, roll axis right,
+/// the two slips over distance),
 /// [`crate::calib::LdvCalibration::car_array`] order.
-pub const CAR: Range<usize> = 23..33;
+pub const CAR: Range<usize> = 23..35;
 /// Number of car states.
-pub const N_CAR: usize = 10;
+pub const N_CAR: usize = 12;
 /// The 8 calibration states of the paper, in its order.
 pub const CAL: Range<usize> = 15..23;
 /// Number of paper calibration states.

@@ -87,6 +87,9 @@ impl LdvFilter {
             if cfg.meas.car_states {
                 set(idx::SLIP_MID, s.slip_lagged);
                 set(idx::SLIP_SLOW, s.slip_lagged);
+                for i in idx::SLIP_DIST {
+                    set(i, s.slip_dist);
+                }
                 set(idx::ROLL_AXIS, s.roll_axis);
                 set(idx::PITCH_CTR, s.pitch_centre);
                 set(idx::PITCH_MID, s.pitch_lagged);
@@ -309,6 +312,9 @@ impl LdvFilter {
         c.pitch_slow += dx[idx::PITCH_SLOW];
         c.roll_gain += dx[idx::ROLL_GAIN];
         c.roll_axis_right += dx[idx::ROLL_AXIS_Y];
+        for (k, i) in idx::SLIP_DIST.enumerate() {
+            c.slip_dist[k] += dx[i];
+        }
         self.clock.delay_s += dx[idx::DELAY];
         self.clock.rate += dx[idx::CLOCK_RATE];
         for (k, i) in idx::IMU_SF.enumerate() {

@@ -13,9 +13,38 @@ use crate::types::{Mat3, Vec3};
 use nalgebra::SMatrix;
 
 /// Time constants of the lagged slip basis, s (L.3a): with the direct
-/// term they span the first-order lags of 0.05-0.5 s to 1.6 % of the slip
-/// at most, the minimax pair over that range (docs/ldv-filter.md (L.3a)).
+/// term they span the first-order lags of 0.05-0.5 s to 5 % of the slip
+/// velocity at 10 m/s (`scripts/slip_basis_fit.py`), the minimax pair over
+/// that range (docs/ldv-filter.md (L.3a)).
 pub const SLIP_BASIS_S: [f64; 2] = [0.18, 0.45];
+
+/// Relaxation lengths of the slip basis's low-passes over distance, m
+/// (L.3a): their time constants are `SLIP_RELAX_M / v`, so they follow a
+/// slip that lags over a distance rolled (a tyre's relaxation length,
+/// 0.3-1.5 m) at every speed, where the time lags of [`SLIP_BASIS_S`] hold
+/// the lag fixed in time. Their input first passes the low-pass of
+/// [`SLIP_RELAX_INPUT_S`]. With them and the direct term such slips are
+/// spanned to 4 % of the slip velocity at 10 m/s, 20 % without them
+/// (`scripts/slip_basis_fit.py`).
+pub const SLIP_RELAX_M: [f64; 2] = [0.7, 1.1];
+
+/// Time constant of the low-pass the lateral acceleration passes before
+/// the low-passes over distance, s (L.3a): at speed their own time
+/// constants are tens of ms, and without it they would pass the IMU case's
+/// vibration (5-60 Hz) into the slip regressors (an error in variables).
+pub const SLIP_RELAX_INPUT_S: f64 = 0.1;
+
+/// The speed below which the low-passes over distance stop shortening
+/// their time constants, m/s: theirs is `SLIP_RELAX_M / sqrt(v^2 + V^2)`
+/// (smooth through rest, where a car does not turn).
+pub const SLIP_RELAX_V0_MPS: f64 = 1.0;
+
+/// Time constants of the two slip low-passes over distance at forward
+/// speed `v_mps`, s, eq. (L.3a).
+pub fn slip_relax_taus(v_mps: f64) -> [f64; 2] {
+    let ve = v_mps.hypot(SLIP_RELAX_V0_MPS);
+    SLIP_RELAX_M.map(|l| l / ve)
+}
 
 /// Time constants of the pitch basis, s (L.3a): the first smooths the
 /// forward acceleration of the compliance term, the other two carry the
@@ -63,10 +92,11 @@ pub struct MeasInput {
     pub reading_mps: f64,
     /// Forward acceleration of the car (m axes), m/s^2; used by the pitch-compliance state.
     pub accel_fwd_mps2: f64,
-    /// The lateral acceleration `y w_z` through the low-passes of
-    /// [`SLIP_BASIS_S`], m/s^2 (inputs: no error state), for the lagged slip
-    /// of (L.3a).
-    pub accel_lat_lp_mps2: [f64; 2],
+    /// The lateral acceleration `v w_z` through the low-passes of
+    /// [`SLIP_BASIS_S`], then through [`SLIP_RELAX_INPUT_S`] and the
+    /// low-passes over distance of [`slip_relax_taus`], m/s^2
+    /// (inputs: no error state), for the lagged slip of (L.3a).
+    pub accel_lat_lp_mps2: [f64; 4],
     /// The forward acceleration through the second and third low-passes
     /// of [`PITCH_BASIS_S`], m/s^2 (inputs), for the lagged pitch of (L.3a)
     /// (the first one is `accel_fwd_mps2` itself).
@@ -180,7 +210,10 @@ pub fn measure_with(
             // filtered accelerations.
             let (beta_lag, theta_lag) = if opt.car_states {
                 (
-                    cal.slip_mid * lp[0] + cal.slip_slow * lp[1],
+                    cal.slip_mid * lp[0]
+                        + cal.slip_slow * lp[1]
+                        + cal.slip_dist[0] * lp[2]
+                        + cal.slip_dist[1] * lp[3],
                     cal.pitch_mid * fp[0] + cal.pitch_slow * fp[1],
                 )
             } else {
@@ -238,6 +271,9 @@ pub fn measure_with(
                 let col = |x: f64, z: f64| c_nm * Vec3::new(x, 0.0, z);
                 h.set_column(idx::SLIP_MID, &col(v * lp[0], v * lp[0] * roll));
                 h.set_column(idx::SLIP_SLOW, &col(v * lp[1], v * lp[1] * roll));
+                for (i, x) in idx::SLIP_DIST.zip(&lp[2..]) {
+                    h.set_column(i, &col(v * x, v * x * roll));
+                }
                 h.set_column(idx::ROLL_GAIN, &col(0.0, v * beta * lp[0]));
                 h.set_column(idx::ROLL_AXIS_Y, &col(0.0, w_rm_m[1]));
                 h.set_column(idx::ROLL_AXIS, &col(w_rm_m[1], 0.0));

@@ -154,6 +154,8 @@ impl Navigator {
                     last_nis: 0.0,
                     velocity: CompensatedVelocity::default(),
                     lat_lp: LowPasses::new(),
+                    lat_in: LowPasses::new(),
+                    lat_dist: LowPasses::new(),
                     fwd_lp: LowPasses::new(),
                     fwd_in: LowPasses::new(),
                     held: None,

@@ -41,6 +41,11 @@ fn truth(opt: &MeasOptions) -> Truth {
         pitch_centre: if opt.car_states { 1.1 } else { 0.0 },
         roll_gain: if opt.car_states { 0.01 } else { 0.0 },
         roll_axis_right: if opt.car_states { 0.02 } else { 0.0 },
+        slip_dist: if opt.car_states {
+            [7e-4, -5e-4]
+        } else {
+            [0.0; 2]
+        },
         ..common::jacobian_cal()
     };
     let c_nb = c_nb_from_euler(&Euler::from_deg(1.5, -2.0, 35.0));
@@ -56,7 +61,7 @@ fn truth(opt: &MeasOptions) -> Truth {
             w_ie_n,
             reading_mps: y,
             accel_fwd_mps2: 0.8,
-            accel_lat_lp_mps2: [-1.3, 0.7],
+            accel_lat_lp_mps2: [-1.3, 0.7, 0.4, -0.9],
             accel_fwd_lp_mps2: [0.5, 0.2],
         },
         &cal,
@@ -94,6 +99,9 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
     cal.pitch_centre -= dx[idx::PITCH_CTR];
     cal.roll_gain -= dx[idx::ROLL_GAIN];
     cal.roll_axis_right -= dx[idx::ROLL_AXIS_Y];
+    for (k, i) in idx::SLIP_DIST.enumerate() {
+        cal.slip_dist[k] -= dx[i];
+    }
     cal.pitch_mid -= dx[idx::PITCH_MID];
     cal.pitch_slow -= dx[idx::PITCH_SLOW];
     let v_n = t.v_n + dx.fixed_rows::<3>(at(idx::VEL));
@@ -105,7 +113,7 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
             w_ie_n: t.w_ie_n,
             reading_mps: t.y,
             accel_fwd_mps2: 0.8,
-            accel_lat_lp_mps2: [-1.3, 0.7],
+            accel_lat_lp_mps2: [-1.3, 0.7, 0.4, -0.9],
             accel_fwd_lp_mps2: [0.5, 0.2],
         },
         &cal,
@@ -128,7 +136,7 @@ fn check(opt: MeasOptions) {
             w_ie_n: t.w_ie_n,
             reading_mps: t.y,
             accel_fwd_mps2: 0.8,
-            accel_lat_lp_mps2: [-1.3, 0.7],
+            accel_lat_lp_mps2: [-1.3, 0.7, 0.4, -0.9],
             accel_fwd_lp_mps2: [0.5, 0.2],
         },
         &t.cal,

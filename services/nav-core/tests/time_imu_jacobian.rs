@@ -46,7 +46,7 @@ fn meas_input(w: &InsWindow, y: f64) -> MeasInput {
         w_ie_n: Vec3::zeros(),
         reading_mps: y,
         accel_fwd_mps2: 0.0,
-        accel_lat_lp_mps2: [0.0; 2],
+        accel_lat_lp_mps2: [0.0; 4],
         accel_fwd_lp_mps2: [0.0; 2],
     }
 }

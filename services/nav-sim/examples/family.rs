@@ -1,7 +1,9 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
-//! (`nhc`: the NHC rows' configured sigma, the start of (L.10e), `nhclat` the lateral row's alone,
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipdist SIGMA_DEG] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
+//! (`relaxing`: the first N realistic cars with their slip lagging over a distance (T.12a);
+//! `slipdist`: the prior of the slip gains over distance of (L.3a), 0 (off) by default;
+//! `nhc`: the NHC rows' configured sigma, the start of (L.10e), `nhclat` the lateral row's alone,
 //! `nhcmin` their smallest measured sigma over it (L.10c); `per`: readings per update,
 //! (L.15b); default the model's; `worder`: the order of the NHC rows' AR noise model, `whiten 0`:
 //! the rows not prewhitened (L.10h); `car 0` / `imu 0` / `time 0`: without the car / IMU / time states; `rollaxis`: the
@@ -19,6 +21,9 @@ fn main() {
     };
     let n_real: u64 = get("realistic", "30").parse().expect("realistic N");
     let n_ideal: u64 = get("ideal", "10").parse().expect("ideal N");
+    // relaxing N: the first N realistic cars (same seeds) with their slip lagging over a
+    // distance instead (T.12a).
+    let n_relax: u64 = get("relaxing", "0").parse().expect("relaxing N");
     let first: u64 = get("first", "1000").parse().expect("first SEED");
     let model = get("model", "default");
     let len = match get("length", "paper").as_str() {
@@ -44,6 +49,10 @@ fn main() {
         if let Ok(s) = get("rollsigma", "").parse::<f64>() {
             base.prior_sigma.roll_gain = s.to_radians();
         }
+    }
+    if let Ok(g) = get("slipdist", "").parse::<f64>() {
+        // slipdist SIGMA_DEG: the prior of each slip gain over distance, deg per m/s^2 (L.3a).
+        base.prior_sigma.slip_dist = g.to_radians();
     }
     if let Ok(m) = get("rollaxis", "").parse::<f64>() {
         // rollaxis MEAN_M: the roll axis depth's prior mean, m (L.3a).
@@ -91,6 +100,7 @@ fn main() {
     let jobs: Vec<(u64, Car)> = (0..n_real)
         .map(|i| (first + i, Car::Realistic))
         .chain((0..n_ideal).map(|i| (first + 500 + i, Car::Ideal)))
+        .chain((0..n_relax).map(|i| (first + i, Car::Relaxing)))
         .collect();
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -102,8 +112,14 @@ fn main() {
                 let Some(&(seed, car)) = jobs.get(i) else { break };
                 let r = family::run(seed, car, base, len);
                 let z: Vec<String> = (0..9).map(|k| format!("{:+.1}", r.err[k] / r.sigma[k])).collect();
+                let d = family::sim_config(seed, car).dynamics;
+                let slip = if d.slip_relax_m > 0.0 {
+                    format!("slip {:.2} deg/(m/s^2) over {:.2} m", d.slip_rad_per_mps2.to_degrees(), d.slip_relax_m)
+                } else {
+                    format!("slip {:.2} deg/(m/s^2) through {:.2} s", d.slip_rad_per_mps2.to_degrees(), d.slip_lag_s)
+                };
                 println!(
-                    "seed {seed} {car:?}: {:.1} km, {} upd {} gated {} zupt | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.1} mm dl_x {:+.1} mm | fwd accel scale {:+.1} ppm | z {}",
+                    "seed {seed} {car:?} ({slip}): {:.1} km, {} upd {} gated {} zupt | dk {:+.2e} phi_x {:+.4} phi_z {:+.4} deg l_bg_y {:+.1} mm dl_x {:+.1} mm | fwd accel scale {:+.1} ppm | z {}",
                     r.distance_m / 1e3,
                     r.updates,
                     r.gated,
@@ -136,6 +152,13 @@ fn main() {
                 .filter(|r| r.car == Car::Realistic)
                 .cloned()
                 .collect::<Vec<_>>(),
+        ),
+        (
+            "relaxing",
+            runs.iter()
+                .filter(|r| r.car == Car::Relaxing)
+                .cloned()
+                .collect(),
         ),
         (
             "ideal",

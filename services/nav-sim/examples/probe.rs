@@ -9,7 +9,10 @@ fn main() {
     for w in what.split(',') {
         match w {
             "noslip" => d.slip_rad_per_mps2 = 0.0,
-            "nolag" => d.slip_lag_s = 0.0,
+            "nolag" => {
+                d.slip_lag_s = 0.0;
+                d.slip_relax_m = 0.0
+            }
             "noroll" => d.roll_rad_per_mps2 = 0.0,
             "noaxis" => d.roll_axis_below_m = 0.0,
             "nopitch" => d.pitch_rad_per_mps2 = 0.0,
@@ -33,7 +36,11 @@ fn main() {
             w if w.starts_with("lat=") => {
                 d.road.lateral_rms_mps = w[4..].parse().expect("lat=M_PER_S")
             }
-            w if w.starts_with("lag=") => d.slip_lag_s = w[4..].parse().expect("lag=SECONDS"),
+            w if w.starts_with("lag=") => {
+                d.slip_lag_s = w[4..].parse().expect("lag=SECONDS");
+                d.slip_relax_m = 0.0
+            }
+            w if w.starts_with("relax=") => d.slip_relax_m = w[6..].parse().expect("relax=METRES"),
             "norr" => {
                 d.road.roll_rms_rad = 0.0;
                 d.road.pitch_rms_rad = 0.0
@@ -107,6 +114,9 @@ fn main() {
             }
             if what.contains("nowhiten") {
                 c.row_noise.whiten = nav_core::row_whiten::WhitenConfig::off();
+            }
+            if let Some(w) = what.split(',').find(|w| w.starts_with("slipdist=")) {
+                c.prior_sigma.slip_dist = w[9..].parse::<f64>().expect("slipdist=DEG").to_radians();
             }
             if what.contains("per2") {
                 c.readings_per_update = 2;

@@ -4,7 +4,9 @@
 //! effects `none`, `all` or a comma list of `vibration, sways, imu, ldv,
 //! clock`; `ppm`, `latency`, `window` set the IMU crystal's rate and the
 //! LDV's latency and averaging window instead of drawing them, `per` the
-//! readings per update (L.15b). One line per
+//! readings per update (L.15b), `slipdist=DEG` the prior of the slip gains over distance (L.3a),
+//! `cars` prints the car states.
+//! One line per
 //! run and the verdict of the Monte-Carlo rules.
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength};
@@ -32,6 +34,10 @@ fn main() {
         LdvFilterConfig::default()
     };
     // Switches of the model, for probing.
+    if let Some(v) = a.iter().find_map(|s| s.strip_prefix("slipdist=")) {
+        // slipdist=DEG: the prior of the slip gains over distance (L.3a).
+        model.prior_sigma.slip_dist = v.parse::<f64>().expect("slipdist=DEG").to_radians();
+    }
     if a.iter().any(|s| s == "win20") {
         model.timing.ins_window_s = 0.02;
     }
@@ -166,6 +172,13 @@ fn main() {
             })
             .collect();
         println!("      imu est/true(sigma) 1e-6: {}", imu.join(" "));
+        if a.iter().any(|s| s == "cars") {
+            println!(
+                "      car {:.5?} +/- {:.5?}",
+                r.state.cal.car_array(),
+                r.state.car_sigma
+            );
+        }
         println!(
             "      delay {:.2} ms +- {:.2}, rate {:+.2} ppm +- {:.2}",
             r.state.clock.delay_s * 1e3,

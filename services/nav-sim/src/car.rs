@@ -18,8 +18,13 @@ pub struct VehicleDynamics {
     /// Rear-axle slip angle per lateral acceleration, rad per m/s^2: lateral
     /// velocity at O_g = v * beta, outward in a turn (T.11).
     pub slip_rad_per_mps2: f64,
-    /// First-order lag of the slip angle behind `k a_lat`, s (0 = none).
+    /// First-order lag of the slip angle behind `k a_lat`, s (0 = none;
+    /// unused when `slip_relax_m` is set).
     pub slip_lag_s: f64,
+    /// Relaxation length of the slip, m (T.12a): when non-zero the lag is
+    /// `slip_relax_m / v` instead of `slip_lag_s`, shorter the faster the car
+    /// (a tyre's lateral force builds up over a distance rolled, not a time).
+    pub slip_relax_m: f64,
     /// Body pitch against the road per forward acceleration, rad per m/s^2
     /// (nose up when accelerating).
     pub pitch_rad_per_mps2: f64,
@@ -80,6 +85,29 @@ impl VehicleDynamics {
         *self == Self::default()
     }
 
+    /// Whether the slip angle lags `k a_lat` (T.12), (T.12a).
+    pub fn slip_lagged(&self) -> bool {
+        self.slip_relax_m > 0.0 || self.slip_lag_s > 0.0
+    }
+
+    /// The slip lag's inverse `1/tau` at speed `v_mps` and its time
+    /// derivative at forward acceleration `a_mps2`, 1/s and 1/s^2, (T.12a):
+    /// `slip_relax_m > 0`: `v_e / L` with `v_e = sqrt(v^2 + V0^2)`, `V0` 1 m/s
+    /// (smooth at rest, where the car does not turn); otherwise
+    /// `1 / slip_lag_s`, constant.
+    pub fn slip_rate(&self, v_mps: f64, a_mps2: f64) -> (f64, f64) {
+        const V0_MPS: f64 = 1.0;
+        if self.slip_relax_m > 0.0 {
+            let ve = (v_mps * v_mps + V0_MPS * V0_MPS).sqrt();
+            (
+                ve / self.slip_relax_m,
+                v_mps * a_mps2 / (ve * self.slip_relax_m),
+            )
+        } else {
+            (1.0 / self.slip_lag_s.max(1e-9), 0.0)
+        }
+    }
+
     /// A realistic passenger car, every parameter drawn per seed from the
     /// ranges of `docs/simulator.md` ("The family of cars").
     pub fn realistic(seed: u64) -> Self {
@@ -109,6 +137,18 @@ impl VehicleDynamics {
                 ground_below_m: uni(&mut r, 0.25, 0.4),
                 seed: r.gen(),
             },
+            slip_relax_m: 0.0,
+        }
+    }
+
+    /// [`Self::realistic`] whose slip lags over a distance rolled (T.12a),
+    /// its relaxation length drawn per seed; every other parameter is the
+    /// fixed-lag car's of the same seed.
+    pub fn relaxing(seed: u64) -> Self {
+        let mut r = ChaCha8Rng::seed_from_u64(seed ^ 0x5245_4c58);
+        Self {
+            slip_relax_m: uni(&mut r, 0.3, 1.5),
+            ..Self::realistic(seed)
         }
     }
 
@@ -119,6 +159,7 @@ impl VehicleDynamics {
         vec![
             ("slip_deg_per_mps2", d(self.slip_rad_per_mps2)),
             ("slip_lag_s", self.slip_lag_s),
+            ("slip_relax_m", self.slip_relax_m),
             ("pitch_deg_per_mps2", d(self.pitch_rad_per_mps2)),
             ("pitch_freq_hz", self.pitch_freq_hz),
             ("pitch_damping", self.pitch_damping),
@@ -257,15 +298,17 @@ impl Response {
     ) -> [Jet; N_CH] {
         let k = profile.eval(t);
         let (u, du) = inputs(&k);
-        let dx = ode(d, &u, x);
+        let dx = ode(d, &u, k.speed_mps, x);
         let s = fade(&k);
         let nz = |i: usize| mul(&s, &noise[i].jet(t));
         // Slip: beta, beta', beta'' (T.12); static when there is no lag.
-        let slip = if d.slip_lag_s > 0.0 {
+        let slip = if d.slip_lagged() {
+            let (rate, rate_dot) = d.slip_rate(k.speed_mps, k.accel_mps2);
+            let e = d.slip_rad_per_mps2 * u[0] - x[0];
             [
                 x[0],
                 dx[0],
-                (d.slip_rad_per_mps2 * du[0] - dx[0]) / d.slip_lag_s,
+                rate_dot * e + rate * (d.slip_rad_per_mps2 * du[0] - dx[0]),
             ]
         } else {
             [d.slip_rad_per_mps2 * u[0], d.slip_rad_per_mps2 * du[0], 0.0]
@@ -339,14 +382,14 @@ fn inputs(k: &Kin) -> ([f64; 2], [f64; 2]) {
 
 /// Right-hand side of the lagged responses (T.12)-(T.13):
 /// `beta' = (k a_lat - beta)/tau`, `x'' = w^2 (g u - x) - 2 zeta w x'`.
-fn ode(d: &VehicleDynamics, u: &[f64; 2], x: &[f64; 5]) -> [f64; 5] {
-    let tau = d.slip_lag_s.max(1e-9);
+fn ode(d: &VehicleDynamics, u: &[f64; 2], v_mps: f64, x: &[f64; 5]) -> [f64; 5] {
+    let rate = d.slip_rate(v_mps, 0.0).0;
     let so = |g: f64, f: f64, z: f64, u: f64, p: f64, pd: f64| {
         let w = std::f64::consts::TAU * f;
         w * w * (g * u - p) - 2.0 * z * w * pd
     };
     [
-        (d.slip_rad_per_mps2 * u[0] - x[0]) / tau,
+        (d.slip_rad_per_mps2 * u[0] - x[0]) * rate,
         x[2],
         so(
             d.roll_rad_per_mps2,
@@ -369,7 +412,10 @@ fn ode(d: &VehicleDynamics, u: &[f64; 2], x: &[f64; 5]) -> [f64; 5] {
 }
 
 fn rk4(profile: &Profile, d: &VehicleDynamics, t: f64, h: f64, x: &[f64; 5]) -> [f64; 5] {
-    let f = |tt: f64, xx: &[f64; 5]| ode(d, &inputs(&profile.eval(tt)).0, xx);
+    let f = |tt: f64, xx: &[f64; 5]| {
+        let k = profile.eval(tt);
+        ode(d, &inputs(&k).0, k.speed_mps, xx)
+    };
     let ax = |a: &[f64; 5], b: &[f64; 5], s: f64| -> [f64; 5] {
         std::array::from_fn(|i| a[i] + s * b[i])
     };
@@ -417,6 +463,51 @@ mod tests {
         for (got, node) in at.iter().zip(&r.nodes[k]) {
             assert!((got.0 - node[0]).abs() < 1e-15);
             assert!((got.1 - node[1]).abs() < 1e-12);
+        }
+    }
+
+    /// (T.12a): a slip that lags over a distance rolled has the time
+    /// constant `L / v` at speed `v`; the integrated response equals a
+    /// first-order lag of that time constant, integrated here on its own
+    /// (fine Euler steps on the profile's `a_lat`), and its rate is the
+    /// interpolant's derivative.
+    #[test]
+    fn a_relaxation_length_lags_the_slip_by_l_over_v() {
+        let p = ProfileBuilder::new(0.0)
+            .stand(2.0)
+            .accelerate(6.0, 12.0)
+            .cruise(2.0)
+            .turn(6.0, 90.0)
+            .cruise(3.0)
+            .build();
+        let mut d = VehicleDynamics::realistic(5);
+        d.road = RoadNoise::default();
+        d.slip_relax_m = 1.2;
+        d.slip_lag_s = 0.05; // ignored when the relaxation length is set
+        let r = Response::new(&p, &d, 0.005);
+        let h = 1e-4;
+        let (mut x, mut t) = (0.0, 0.0);
+        let mut worst: f64 = 0.0;
+        let mut peak: f64 = 0.0;
+        while t < p.duration_s() - 0.1 {
+            let k = p.eval(t);
+            let tau = 1.2 / k.speed_mps.hypot(1.0);
+            x += h * (d.slip_rad_per_mps2 * k.speed_mps * k.euler_rate.yaw - x) / tau;
+            t += h;
+            let e = r.eval(t)[SLIP].0;
+            worst = worst.max((e - x).abs());
+            peak = peak.max(x.abs());
+        }
+        assert!(peak > 1e-3, "the turn slips: {peak}");
+        assert!(worst < 2e-3 * peak, "worst {worst} of {peak}");
+        // At 12 m/s the lag is 0.1 s (the fixed lag's 0.05 s would miss the
+        // reference above by some 3 % of the peak).
+        let v = 12.0f64;
+        assert!((d.slip_rate(v, 0.0).0 - v.hypot(1.0) / 1.2).abs() < 1e-12);
+        for &t in &[11.0, 12.5, 14.0] {
+            let (a, b, c) = (r.eval(t - 1e-6), r.eval(t + 1e-6), r.eval(t));
+            let fd = (b[SLIP].0 - a[SLIP].0) / 2e-6;
+            assert!((fd - c[SLIP].1).abs() < 1e-6 * (1.0 + c[SLIP].1.abs()));
         }
     }
 

@@ -52,6 +52,9 @@ pub enum Car {
     Ideal,
     /// [`VehicleDynamics::realistic`].
     Realistic,
+    /// [`VehicleDynamics::relaxing`]: a realistic car whose slip lags over
+    /// a distance rolled (T.12a).
+    Relaxing,
 }
 
 /// One run's outcome.
@@ -108,8 +111,10 @@ pub fn sim_config(seed: u64, car: Car) -> SimConfig {
     }
     cfg.l_mg_m[0] += sig.lever * g();
     cfg.l_mg_m[2] += sig.lever * g();
-    if car == Car::Realistic {
-        cfg.dynamics = VehicleDynamics::realistic(seed);
+    match car {
+        Car::Realistic => cfg.dynamics = VehicleDynamics::realistic(seed),
+        Car::Relaxing => cfg.dynamics = VehicleDynamics::relaxing(seed),
+        Car::Ideal => {}
     }
     cfg
 }
@@ -147,6 +152,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         },
         roll_gain: car.roll_gain,
         roll_axis_right: car.roll_axis_right,
+        slip_dist: car.slip_dist,
         ..mc_prior_sigma()
     };
     base
@@ -189,7 +195,7 @@ pub fn run(seed: u64, car: Car, ldv: LdvFilterConfig, len: RunLength) -> RunResu
 /// comparison.
 pub fn family_sensors(car: Car) -> Effects {
     match car {
-        Car::Realistic => Effects {
+        Car::Realistic | Car::Relaxing => Effects {
             imu_errors: true,
             ..Effects::NONE
         },

@@ -23,13 +23,17 @@ pub struct Verdict {
 /// sigma, at most 1 % of pairs outside 3 sigma, no converged flag on an error
 /// over 4 sigma, mean (err/sigma)^2 in [0.5, 1.5] where `z2_rule`.
 pub fn verdict(runs: &[RunResult], z2_rule: bool) -> Verdict {
-    verdict_with(runs, z2_rule, |r| {
-        if r.car == Car::Realistic {
-            2.0
-        } else {
-            1.0
-        }
-    })
+    verdict_with(
+        runs,
+        z2_rule,
+        |r| {
+            if r.car != Car::Ideal {
+                2.0
+            } else {
+                1.0
+            }
+        },
+    )
 }
 
 /// [`verdict`] with the bound scale of each run from `scale_of`; dk's bound
