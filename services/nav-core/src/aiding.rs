@@ -68,8 +68,9 @@ pub(crate) struct Aided {
     pub(crate) velocity: CompensatedVelocity,
     pub(crate) lat_lp: LowPasses<2>,
     /// The lateral acceleration's input low-pass of the slip basis over
-    /// distance, and those low-passes (L.3a).
+    /// distance (L.3a).
     pub(crate) lat_in: LowPasses<1>,
+    /// The slip basis's low-passes over distance (L.3a).
     pub(crate) lat_dist: LowPasses<2>,
     pub(crate) fwd_lp: LowPasses<3>,
     /// The forward acceleration's input low-pass of the pitch basis (L.3b).
