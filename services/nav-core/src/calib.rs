@@ -139,10 +139,11 @@ pub struct CalibrationSigma {
     /// Each lagged slip gain, rad per m/s^2 (car states).
     pub slip_lagged: f64,
     /// Each slip gain over distance, rad per m/s^2 (car states). 0 by
-    /// default: the slip's lag is taken as fixed in time only. With them
-    /// (0.5 deg per m/s^2) a car whose slip lags over a distance rolled is
-    /// calibrated honestly, but one real-sensor seed with the IMU case's
-    /// vibration breaks (docs/ldv-filter.md (L.3a)): not yet the default.
+    /// default: the slip's lag is taken as fixed in time only, which is
+    /// wrong on a car whose slip relaxes over a distance; with them (0.5
+    /// deg per m/s^2) such cars are mostly right but not all, and what
+    /// keeps them from running away with the IMU case's vibration is a
+    /// threshold measured on one seed (docs/ldv-filter.md (L.3a)).
     pub slip_dist: f64,
     /// Each lagged pitch gain, rad per m/s^2 (car states).
     pub pitch_lagged: f64,

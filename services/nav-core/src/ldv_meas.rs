@@ -30,9 +30,11 @@ pub const SLIP_RELAX_M: [f64; 2] = [0.7, 1.1];
 
 /// Time constant of the low-pass the lateral acceleration passes before
 /// the low-passes over distance, s (L.3a): at speed their own time
-/// constants are tens of ms, and without it they would pass the IMU case's
-/// vibration (5-60 Hz) into the slip regressors (an error in variables).
-pub const SLIP_RELAX_INPUT_S: f64 = 0.1;
+/// constants are tens of ms, and the four lagged slip gains could then
+/// make a band-pass of `a_lat` in the suspension's band, where it looks like
+/// the roll-axis term; the IMU case's vibration then drives them there (at
+/// 0.1 s one real-sensor seed's l_bg_x went to 7.6 sigma, at 0.15 s 2.6).
+pub const SLIP_RELAX_INPUT_S: f64 = 0.15;
 
 /// The speed below which the low-passes over distance stop shortening
 /// their time constants, m/s: theirs is `SLIP_RELAX_M / sqrt(v^2 + V^2)`
