@@ -7,6 +7,7 @@
 #![forbid(unsafe_code)]
 
 pub mod car;
+pub mod car_response;
 pub mod drives;
 pub mod family;
 pub mod family_verdict;
