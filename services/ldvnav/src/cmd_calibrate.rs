@@ -174,7 +174,12 @@ pub fn calibration_json(
             .map(|i| {
                 (
                     names[i].to_string(),
-                    json!({"value": vals[i], "sigma": st.car_sigma[i]}),
+                    json!({
+                        "value": vals[i],
+                        "sigma": st.car_sigma[i],
+                        // (L.3e): a consider state keeps its prior.
+                        "consider": st.car_consider[i],
+                    }),
                 )
             })
             .collect();

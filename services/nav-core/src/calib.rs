@@ -123,6 +123,18 @@ pub const ROLL_AXIS_PRIOR: (f64, f64) = (0.25, 0.15);
 /// few centimetres; the vertical row sees it exactly as it sees `l_bg_x`.
 pub const ROLL_AXIS_RIGHT_SIGMA: f64 = 0.03;
 
+/// The prior of the slip basis's five gains (car states).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlipPrior {
+    /// Each gain its own sigma: `slip`, `slip_lagged`, `slip_dist` (L.3a).
+    /// With `slip_dist` 0 (its default) the gains over distance are off:
+    /// the realistic model before (L.3d), kept for comparison.
+    Independent,
+    /// The default: all five tied to one physical lag with the gain sigma
+    /// `slip` ([`crate::slip_prior::prior`], eq. (L.3d)).
+    Tied,
+}
+
 /// 1-sigma of the prior of each calibration parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CalibrationSigma {
@@ -138,13 +150,13 @@ pub struct CalibrationSigma {
     pub pitch_c: f64,
     /// Each lagged slip gain, rad per m/s^2 (car states).
     pub slip_lagged: f64,
-    /// Each slip gain over distance, rad per m/s^2 (car states). 0 by
-    /// default: the slip's lag is taken as fixed in time only, which is
-    /// wrong on a car whose slip relaxes over a distance; with them (0.5
-    /// deg per m/s^2) such cars are mostly right but not all, and what
-    /// keeps them from running away with the IMU case's vibration is a
-    /// threshold measured on one seed (docs/ldv-filter.md (L.3a)).
+    /// Each slip gain over distance, rad per m/s^2 (car states), with
+    /// [`SlipPrior::Independent`] only. 0 by default: that model then takes
+    /// the slip's lag as fixed in time, which is wrong on a car whose slip
+    /// relaxes over a distance (docs/ldv-filter.md (L.3a)).
     pub slip_dist: f64,
+    /// How the five slip gains' prior is formed, eq. (L.3a) or (L.3d).
+    pub slip_prior: SlipPrior,
     /// Each lagged pitch gain, rad per m/s^2 (car states).
     pub pitch_lagged: f64,
     /// Roll axis depth below O_g, m (car states): the spread of real cars,
@@ -169,6 +181,7 @@ impl Default for CalibrationSigma {
             pitch_c: 1.0f64.to_radians(),
             slip_lagged: 0.5f64.to_radians(),
             slip_dist: 0.0,
+            slip_prior: SlipPrior::Tied,
             pitch_lagged: 0.5f64.to_radians(),
             roll_axis: ROLL_AXIS_PRIOR.1,
             pitch_centre: 2.0,

@@ -70,6 +70,16 @@ pub const ROLL_AXIS_Y: usize = 32;
 /// m/s^2): the lag of a tyre's relaxation length, shorter the faster the
 /// car, eq. (L.3a).
 pub const SLIP_DIST: Range<usize> = 33..35;
+/// The five slip gains of (L.3a) in [`crate::slip_prior`] order: the direct
+/// term, the two time lags, the two lags over distance; their prior is
+/// tied to one physical lag, eq. (L.3d).
+pub const SLIP_GAINS: [usize; 5] = [
+    SLIP,
+    SLIP_MID,
+    SLIP_SLOW,
+    SLIP_DIST.start,
+    SLIP_DIST.start + 1,
+];
 /// Time state: delay of an LDV reading's window centre behind its stamp at
 /// the start of navigation (s), eq. (L.17).
 pub const DELAY: usize = 35;

@@ -55,6 +55,9 @@ pub struct LdvFilterConfig {
     pub prior: LdvCalibration,
     /// Prior 1-sigma.
     pub prior_sigma: CalibrationSigma,
+    /// Carry the roll axis's depth below O_g as a consider (Schmidt) state,
+    /// eq. (L.3e): not estimated, its prior's variance in the others'.
+    pub roll_axis_consider: bool,
     /// Full prior covariance of the 8 calibration states (a saved
     /// calibration); when set it replaces their `prior_sigma` diagonal.
     pub prior_cov: Option<Cov8>,
@@ -126,6 +129,7 @@ impl Default for LdvFilterConfig {
                 ..LdvCalibration::default()
             },
             prior_sigma: CalibrationSigma::default(),
+            roll_axis_consider: true,
             prior_cov: None,
             noise: {
                 let (g, a, tau) = crate::error_model::NAV_GRADE_DRIFT;

@@ -1,6 +1,6 @@
 //! The calibration filter: 15 SINS error states plus the LDV calibration
 //! states (random constants), `docs/ldv-filter.md` (L.10)-(L.14).
-use crate::calib::{LdvCalibration, LdvModelKind};
+use crate::calib::{LdvCalibration, LdvModelKind, SlipPrior};
 use crate::error_model::{self, Gdyn, Mat15};
 use crate::gate_watch::GateWatch;
 use crate::idx::{self, at};
@@ -116,8 +116,21 @@ impl LdvFilter {
             let v = &mut p[(idx::DK, idx::DK)];
             *v = (*v - cfg.imu.dk_consider_var()).max(1e-14);
         }
+        let car = cfg.meas.model == LdvModelKind::CarrierCentre && cfg.meas.car_states;
+        if car && cfg.meas.slip_state && cfg.prior_sigma.slip_prior == SlipPrior::Tied {
+            // (L.3d): the five slip gains' prior from one physical lag.
+            let c = crate::slip_prior::prior(cfg.prior_sigma.slip);
+            for (a, &i) in idx::SLIP_GAINS.iter().enumerate() {
+                for (b, &j) in idx::SLIP_GAINS.iter().enumerate() {
+                    p[(i, j)] = c[(a, b)];
+                }
+            }
+        }
         let per_update = f64::from(cfg.readings_per_update.max(1));
         let mut kf = Kf::new(p);
+        // (L.3e): the roll axis's depth is not estimated; its prior's
+        // variance goes into the others' (K.2s).
+        kf.consider[idx::ROLL_AXIS] = car && cfg.roll_axis_consider;
         if cfg.imu.estimate {
             for (i, c) in idx::IMU_SF.zip(cfg.imu.consider) {
                 kf.consider[i] = c;

@@ -13,6 +13,12 @@ impl LdvFilter {
         std::array::from_fn(|k| self.cfg.imu.estimate && self.kf.consider[idx::IMU_SF.start + k])
     }
 
+    /// Which car states are consider (Schmidt) states, not estimated
+    /// ([`idx::CAR`] order; the roll axis's depth, eq. (L.3e)).
+    pub fn car_consider(&self) -> [bool; idx::N_CAR] {
+        std::array::from_fn(|k| self.kf.consider[idx::CAR.start + k])
+    }
+
     /// 1-sigma of the IMU states ([`idx::IMU_SF`] order; 0 when not estimated).
     pub fn sigma_imu(&self) -> [f64; idx::N_IMU_SF] {
         std::array::from_fn(|k| {

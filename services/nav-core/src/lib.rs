@@ -64,6 +64,7 @@ mod row_blocks;
 pub mod row_noise;
 pub mod row_whiten;
 pub mod settings;
+pub mod slip_prior;
 pub mod small_rotation;
 pub mod spec;
 pub mod stationary;

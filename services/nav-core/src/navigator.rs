@@ -70,6 +70,9 @@ impl Navigator {
                 })
             }
         };
+        // (L.3d): the slip gains' prior is fitted here, not at the end of
+        // the alignment in the IMU push.
+        crate::slip_prior::unit_prior();
         pos("ldv.ldv_sigma_frac", l.ldv_sigma_frac)?;
         pos("ldv.ldv_sigma_floor_mps", l.ldv_sigma_floor_mps)?;
         pos("ldv.nhc_sigma_lat_mps", l.nhc_sigma_lat_mps)?;
@@ -354,6 +357,7 @@ impl Navigator {
                     imu_scale: ImuScale::default(),
                     imu_scale_sigma: [f64::NAN; crate::idx::N_IMU_SF],
                     imu_consider: [false; crate::idx::N_IMU_SF],
+                    car_consider: [false; crate::idx::N_CAR],
                 }
             }
             Some(a) => {
@@ -387,6 +391,7 @@ impl Navigator {
                     imu_scale: a.filt.imu,
                     imu_scale_sigma: a.filt.sigma_imu(),
                     imu_consider: a.filt.imu_consider(),
+                    car_consider: a.filt.car_consider(),
                 }
             }
         }

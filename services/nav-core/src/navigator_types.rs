@@ -99,6 +99,8 @@ pub struct NavigatorState {
     /// Which of them are consider parameters (L.21a): never updated, so
     /// the value stays the prior's and the sigma is the data sheet's.
     pub imu_consider: [bool; crate::idx::N_IMU_SF],
+    /// Which car states are consider states, not estimated (L.3e).
+    pub car_consider: [bool; crate::idx::N_CAR],
 }
 
 /// A queued reading used during [`crate::navigator::Navigator::push_imu`].

@@ -1,5 +1,6 @@
 //! The Monte-Carlo tier over the family of cars (docs/ldv-filter.md,
-//! "Honesty by Monte-Carlo"): 30 realistic cars and 10 ideal ones, each with
+//! "Honesty by Monte-Carlo"): 30 realistic cars, 10 whose slip relaxes over
+//! a distance (T.12a; seeds the other 30 do not have) and 10 ideal ones, each with
 //! its own town drive, IMU biases and noise (on a realistic car also the
 //! IMU's scale factors and non-orthogonality, `family::family_sensors`) and
 //! a true calibration drawn from the filter's prior, seeds fixed. The default (realistic) model,
@@ -12,6 +13,7 @@
 //! 0.3), at most 2 % of readings gated. Drives:
 //! 5 min static + 15 min of driving (the 40-minute version is the `family`
 //! example, figures in the docs).
+use nav_core::idx;
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car, RunLength, RunResult};
 
@@ -25,6 +27,7 @@ fn runs(jobs: Vec<(u64, Car)>, cfg: LdvFilterConfig) -> Vec<RunResult> {
 fn realistic_model_is_right_and_honest_across_the_family() {
     let jobs: Vec<(u64, Car)> = (0..30)
         .map(|i| (2000 + i, Car::Realistic))
+        .chain((0..10).map(|i| (2030 + i, Car::Relaxing)))
         .chain((0..10).map(|i| (2500 + i, Car::Ideal)))
         .collect();
     // The filter configured for the sensors simulated here: the default
@@ -46,9 +49,9 @@ fn realistic_model_is_right_and_honest_across_the_family() {
         );
     }
     println!("{}", family::table(&all));
-    // Per kind of car too (the rules below are over all 40): the realistic
+    // Per kind of car too (the rules below are over all 50): the realistic
     // cars' own figures are what docs/ldv-filter.md quotes.
-    for car in [Car::Realistic, Car::Ideal] {
+    for car in [Car::Realistic, Car::Relaxing, Car::Ideal] {
         let some: Vec<RunResult> = all.iter().filter(|r| r.car == car).cloned().collect();
         println!("{car:?} cars only:\n{}", family::table(&some));
     }
@@ -80,6 +83,16 @@ fn realistic_model_is_right_and_honest_across_the_family() {
         ));
     }
     for r in &all {
+        // (L.3e): the roll axis's depth is a consider state, never updated:
+        // it ends at its prior, value and sigma.
+        let (mean, sigma) = nav_core::calib::ROLL_AXIS_PRIOR;
+        let k = idx::ROLL_AXIS - idx::CAR.start;
+        if r.state.cal.roll_axis != mean || (r.state.car_sigma[k] - sigma).abs() > 1e-12 {
+            bad.push(format!(
+                "seed {}: the considered roll axis moved to {} +- {} (L.3e)",
+                r.seed, r.state.cal.roll_axis, r.state.car_sigma[k]
+            ));
+        }
         let moving = r.updates + r.gated;
         if r.gated as f64 > 0.02 * moving as f64 {
             bad.push(format!(

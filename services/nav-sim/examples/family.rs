@@ -1,13 +1,16 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipdist SIGMA_DEG] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipprior independent] [slipdist SIGMA_DEG] [rollconsider 0] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
 //! (`relaxing`: the first N realistic cars with their slip lagging over a distance (T.12a);
-//! `slipdist`: the prior of the slip gains over distance of (L.3a), 0 (off) by default;
+//! `slipprior independent`: each slip gain its own prior (L.3a) instead of the tied one (L.3d), with
+//! `slipdist` the prior of the gains over distance (0, off, by default); `rollconsider 0`: the roll
+//! axis's depth estimated instead of considered (L.3e);
 //! `nhc`: the NHC rows' configured sigma, the start of (L.10e), `nhclat` the lateral row's alone,
 //! `nhcmin` their smallest measured sigma over it (L.10c); `per`: readings per update,
 //! (L.15b); default the model's; `worder`: the order of the NHC rows' AR noise model, `whiten 0`:
 //! the rows not prewhitened (L.10h); `car 0` / `imu 0` / `time 0`: without the car / IMU / time states; `rollaxis`: the
 //! roll axis depth's prior mean, `rollright` the sigma of its offset to the right; for probing).
+use nav_core::calib::SlipPrior;
 use nav_core::ldv_filter::LdvFilterConfig;
 use nav_sim::family::{self, Car};
 
@@ -53,6 +56,16 @@ fn main() {
     if let Ok(g) = get("slipdist", "").parse::<f64>() {
         // slipdist SIGMA_DEG: the prior of each slip gain over distance, deg per m/s^2 (L.3a).
         base.prior_sigma.slip_dist = g.to_radians();
+    }
+    if get("slipprior", "tied") == "independent" {
+        // slipprior independent: each slip gain its own prior (L.3a), the
+        // gains over distance off unless slipdist is given; with
+        // rollconsider 0 the realistic model before (L.3d)-(L.3e).
+        base.prior_sigma.slip_prior = SlipPrior::Independent;
+    }
+    if get("rollconsider", "1") == "0" {
+        // rollconsider 0: the roll axis's depth estimated (L.3e).
+        base.roll_axis_consider = false;
     }
     if let Ok(m) = get("rollaxis", "").parse::<f64>() {
         // rollaxis MEAN_M: the roll axis depth's prior mean, m (L.3a).

@@ -118,6 +118,12 @@ fn main() {
             if let Some(w) = what.split(',').find(|w| w.starts_with("slipdist=")) {
                 c.prior_sigma.slip_dist = w[9..].parse::<f64>().expect("slipdist=DEG").to_radians();
             }
+            if what.contains("slipindep") {
+                c.prior_sigma.slip_prior = nav_core::calib::SlipPrior::Independent;
+            }
+            if what.contains("rollest") {
+                c.roll_axis_consider = false;
+            }
             if what.contains("per2") {
                 c.readings_per_update = 2;
             }

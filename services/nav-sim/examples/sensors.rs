@@ -4,7 +4,9 @@
 //! effects `none`, `all` or a comma list of `vibration, sways, imu, ldv,
 //! clock`; `ppm`, `latency`, `window` set the IMU crystal's rate and the
 //! LDV's latency and averaging window instead of drawing them, `per` the
-//! readings per update (L.15b), `slipdist=DEG` the prior of the slip gains over distance (L.3a),
+//! readings per update (L.15b), `slipprior=independent` each slip gain its own prior (L.3a) instead of the
+//! tied one (L.3d), with `slipdist=DEG` that of the gains over distance,
+//! `rollconsider=0` the roll axis's depth estimated (L.3e),
 //! `cars` prints the car states.
 //! One line per
 //! run and the verdict of the Monte-Carlo rules.
@@ -37,6 +39,15 @@ fn main() {
     if let Some(v) = a.iter().find_map(|s| s.strip_prefix("slipdist=")) {
         // slipdist=DEG: the prior of the slip gains over distance (L.3a).
         model.prior_sigma.slip_dist = v.parse::<f64>().expect("slipdist=DEG").to_radians();
+    }
+    if a.iter().any(|s| s == "slipprior=independent") {
+        // Each slip gain its own prior (L.3a); with rollconsider=0 the
+        // realistic model before (L.3d)-(L.3e).
+        model.prior_sigma.slip_prior = nav_core::calib::SlipPrior::Independent;
+    }
+    if a.iter().any(|s| s == "rollconsider=0") {
+        // The roll axis's depth estimated (L.3e).
+        model.roll_axis_consider = false;
     }
     if a.iter().any(|s| s == "win20") {
         model.timing.ins_window_s = 0.02;

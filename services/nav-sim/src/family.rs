@@ -153,6 +153,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         roll_gain: car.roll_gain,
         roll_axis_right: car.roll_axis_right,
         slip_dist: car.slip_dist,
+        slip_prior: car.slip_prior,
         ..mc_prior_sigma()
     };
     base
