@@ -9,7 +9,9 @@
 //! in the suspension's band, where it looks like the roll-axis term. This
 //! module's prior is the one a lag drawn from the family implies: the
 //! second moment of the gains that fit each lag of the family, plus a floor
-//! per gain for what the basis does not span.
+//! per gain for what the basis does not span. It weighs against those
+//! combinations but cannot forbid them, since a lag's own fit has gains of
+//! opposite signs too (the basis's responses are alike).
 use crate::ldv_meas::{SLIP_BASIS_S, SLIP_RELAX_INPUT_S, SLIP_RELAX_M, SLIP_RELAX_V0_MPS};
 use nalgebra::{Complex, SMatrix, SVector};
 use std::sync::OnceLock;
