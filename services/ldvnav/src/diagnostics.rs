@@ -182,6 +182,14 @@ pub fn print_diagnostics(st: &NavigatorState) {
         }
         println!("  dk's sigma includes the forward accelerometer's scale factor, which LDV-only aiding cannot tell from dk (L.23)");
     }
+    for i in (0..nav_core::idx::N_CAR).filter(|&i| st.car_consider[i]) {
+        println!(
+            "  {} not estimated (consider: prior {:.2} +- {:.2}); the vertical lever arms' sigmas carry it (L.3e)",
+            CAR_STATE_NAMES[i],
+            st.cal.car_array()[i],
+            st.car_sigma[i]
+        );
+    }
     let names = crate::plots::CAL_NAMES;
     for i in (0..8).filter(|&i| !st.converged[i]) {
         println!("  {} unresolved: needs {}", names[i], needs(i));

@@ -284,6 +284,11 @@ fn kfgins_increment_file_calibrates_like_the_csv() {
             text.contains("gyro_z_scale not estimated (consider"),
             "{text}"
         );
+        // So is the roll axis's depth (L.3e).
+        assert!(
+            text.contains("roll_axis_below_m not estimated (consider: prior 0.25 +- 0.15)"),
+            "{text}"
+        );
         json(&o.join("calibration.json"))
     };
     let a = run(&f("imu.csv"), "csv", "a");
@@ -319,4 +324,19 @@ fn kfgins_increment_file_calibrates_like_the_csv() {
     })
     .collect();
     assert_eq!(consider, [true, false, true, true, false], "{imu}");
+    // The car states: only the roll axis's depth is a consider state, and
+    // it ends at its prior (L.3e).
+    let car = a["car_states"].as_object().expect("car_states");
+    let flagged: Vec<&str> = car
+        .iter()
+        .filter(|(_, v)| v["consider"].as_bool() == Some(true))
+        .map(|(k, _)| k.as_str())
+        .collect();
+    assert_eq!(flagged, ["roll_axis_below_m"], "{car:?}");
+    let roll = &car["roll_axis_below_m"];
+    assert_eq!(roll["value"].as_f64(), Some(0.25), "{roll}");
+    assert!(
+        (roll["sigma"].as_f64().unwrap() - 0.15).abs() < 1e-12,
+        "{roll}"
+    );
 }

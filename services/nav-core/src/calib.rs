@@ -144,11 +144,14 @@ pub struct CalibrationSigma {
     pub dk: f64,
     /// Every lever-arm component, m.
     pub lever: f64,
-    /// Slip coefficient, rad per m/s^2 (used only when the slip state is on).
+    /// Slip coefficient, rad per m/s^2 (used only when the slip state is
+    /// on); with [`SlipPrior::Tied`] the gain sigma `sigma_k` of the five
+    /// slip gains' prior (L.3d).
     pub slip: f64,
     /// Pitch compliance, rad per m/s^2 (used only when that state is on).
     pub pitch_c: f64,
-    /// Each lagged slip gain, rad per m/s^2 (car states).
+    /// Each lagged slip gain, rad per m/s^2 (car states), with
+    /// [`SlipPrior::Independent`] only.
     pub slip_lagged: f64,
     /// Each slip gain over distance, rad per m/s^2 (car states), with
     /// [`SlipPrior::Independent`] only. 0 by default: that model then takes
