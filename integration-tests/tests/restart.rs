@@ -126,6 +126,27 @@ fn fusiond_restart_resumes_from_the_saved_calibration() {
         .iter()
         .filter(|r| matches!(r, Record::Imu(_)))
         .count();
-    assert_eq!((lost, imu), (0, d.rec.imu.len()));
-    assert!(sys.stdout("fusiond").contains("calibration saved"));
+    let which: Vec<String> = log
+        .records
+        .iter()
+        .filter_map(|r| match r {
+            Record::Lost { service, count } => Some(format!(
+                "{} {count}",
+                ldvnav_log::SERVICES[usize::from(*service)]
+            )),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        (lost, imu),
+        (0, d.rec.imu.len()),
+        "loggerd lost: {which:?}; its exit line: {}",
+        sys.stdout("loggerd").trim()
+    );
+    assert!(
+        sys.stdout("fusiond").contains("calibration saved"),
+        "fusiond's exit line: {}; its log ends:\n{}",
+        sys.stdout("fusiond").trim(),
+        sys.stderr_tail("fusiond", 10)
+    );
 }

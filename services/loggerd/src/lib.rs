@@ -3,11 +3,13 @@
 //! Files `ldvnav-<unix start s>-<index>.ldvlog` in one directory, each a
 //! complete `ldvnav-log` file (header first). Data is flushed and
 //! `fdatasync`ed every `fsync_period`, so a crash or power cut loses at most
-//! that much; a file cut off mid-record is read up to the last whole record.
+//! that much (and what the writer thread's channel holds, [`writer`]); a file
+//! cut off mid-record is read up to the last whole record.
 //! A new file starts when the current one exceeds `max_bytes` or `max_age`.
 #![forbid(unsafe_code)]
 
 pub mod export;
+pub mod writer;
 
 /// A batch is cut short so that no stream brings more samples than this
 /// into it (a quarter of a subscriber's default 400-sample buffer).

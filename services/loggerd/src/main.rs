@@ -16,6 +16,7 @@ use ldvnav_ipc::{
 };
 use ldvnav_log::Record;
 use ldvnav_types::*;
+use loggerd::writer::{LogThread, QUEUE_RECORDS};
 use loggerd::{RotateConfig, RotatingLog};
 use std::cell::Cell;
 use std::path::PathBuf;
@@ -49,7 +50,7 @@ struct Cli {
 /// One subscribed service.
 trait Tap: Wakeable {
     /// Write what is waiting; returns records written.
-    fn drain(&self, log: &mut RotatingLog) -> Result<u64>;
+    fn drain(&self, log: &mut LogThread) -> Result<u64>;
     fn lost(&self) -> u64;
     fn name(&self) -> &str;
 }
@@ -71,18 +72,18 @@ impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Wakeable fo
 }
 
 impl<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static> Tap for Sub<T> {
-    fn drain(&self, log: &mut RotatingLog) -> Result<u64> {
+    fn drain(&self, log: &mut LogThread) -> Result<u64> {
         let mut n = 0;
         while let Some(m) = self.sub.receive()? {
             let lost = self.sub.seq().lost;
             if lost > self.reported.get() {
-                log.append(&Record::Lost {
+                log.append(Record::Lost {
                     service: self.index,
                     count: lost - self.reported.get(),
                 })?;
                 self.reported.set(lost);
             }
-            log.append(&(self.wrap)(m))?;
+            log.append((self.wrap)(m))?;
             n += 1;
         }
         Ok(n)
@@ -164,7 +165,7 @@ fn run(cli: &Cli) -> Result<()> {
         )?,
         sub::<DrMsg>(&node, (s::DR, s::DR_EVENT), p, 7, Record::Dr)?,
     ];
-    let mut log = RotatingLog::new(
+    let log = RotatingLog::new(
         RotateConfig {
             dir: cli.dir.clone(),
             fsync_period: Duration::from_millis(cli.fsync_ms),
@@ -175,6 +176,9 @@ fn run(cli: &Cli) -> Result<()> {
         monotonic_ns(),
     )?;
     tracing::info!("logging to {}", log.path().display());
+    // Appending, syncing and rotating on their own thread: a slow disk fills
+    // the channel instead of stalling the subscriptions (`loggerd::writer`).
+    let mut log = LogThread::spawn(log, QUEUE_RECORDS)?;
     let ws = waitset()?;
     let mut guards = Vec::new();
     let waking: Vec<&dyn Tap> = taps
@@ -219,13 +223,14 @@ fn run(cli: &Cli) -> Result<()> {
     for t in &taps {
         t.drain(&mut log)?;
     }
-    log.sync()?;
+    let peak = log.peak_queued;
+    let log = log.finish()?;
     let lost: Vec<String> = taps
         .iter()
         .map(|t| format!("{} {}", t.name(), t.lost()))
         .collect();
     println!(
-        "loggerd: {} records in {} file(s) under {}; lost: {}",
+        "loggerd: {} records in {} file(s) under {}; lost: {}; writer queue peak {peak} of {QUEUE_RECORDS}",
         log.records,
         log.files.len(),
         cli.dir.display(),

@@ -2,7 +2,8 @@
 //! framing (postcard into a reused buffer, CRC), the buffered write and the
 //! periodic flush + fdatasync. (Rotation opens a file and allocates its
 //! name, once per file, not per record.) A counting global allocator sees
-//! every allocation of this thread.
+//! every allocation of this thread. The writer thread ([`loggerd::writer`])
+//! runs the first test's path; the second is the receiving loop's side.
 use ldvnav_log::Record;
 use ldvnav_types::{NavStateMsg, SCHEMA_VERSION};
 use loggerd::{RotateConfig, RotatingLog};
@@ -50,4 +51,49 @@ fn append_and_sync_allocate_nothing_per_record() {
     println!("50 000 records appended with periodic fdatasync: {n} allocations");
     assert_eq!(n, 0);
     assert_eq!(log.files.len(), 1, "no rotation in the measured part");
+}
+
+#[test]
+fn handing_records_to_the_writer_thread_allocates_nothing_per_record() {
+    // The receiving loop's side of `loggerd::writer`: a send into the
+    // channel of loggerd's size. The writer thread's side is the test above.
+    // (A send into a full channel, a disk stalled for seconds, waits in
+    // crossbeam's parking, which was seen to allocate 0-2 times over 200 000
+    // such waits: a wait for the disk, not the hot path.)
+    let dir = tempfile::tempdir().unwrap();
+    let log = RotatingLog::new(
+        RotateConfig {
+            dir: dir.path().join("log"),
+            fsync_period: Duration::from_millis(5),
+            max_bytes: 1 << 30,
+            max_age: Duration::from_secs(3600),
+            config_text: "no_alloc writer".into(),
+        },
+        1,
+    )
+    .unwrap();
+    let mut w = loggerd::writer::LogThread::spawn(log, loggerd::writer::QUEUE_RECORDS).unwrap();
+    let rec = |k: u64| {
+        Record::Nav(NavStateMsg {
+            schema: SCHEMA_VERSION,
+            seq: k,
+            ..Default::default()
+        })
+    };
+    for k in 0..1000 {
+        w.append(rec(k)).unwrap(); // warm-up
+    }
+    w.maintain(2).unwrap();
+    let before = count_alloc::allocations();
+    for k in 1000..51_000 {
+        w.append(rec(k)).unwrap();
+        if k % 100 == 0 {
+            w.maintain(k).unwrap();
+        }
+    }
+    let n = count_alloc::allocations() - before;
+    let log = w.finish().unwrap();
+    println!("50 000 records handed to the writer thread: {n} allocations");
+    assert_eq!(n, 0);
+    assert_eq!(log.records, 51_000);
 }
