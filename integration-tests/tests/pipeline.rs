@@ -8,12 +8,10 @@
 // Parameters are compared across parallel arrays (estimate, sigma, truth) by index.
 #![allow(clippy::needless_range_loop)]
 mod common;
-use fusiond::engine::Out;
+mod pipeline_replay;
 use ldvnav::report::read_logs;
 use ldvnav_log::Record;
-use ldvnav_types::{
-    calibration_flags, nav_flags, velocity_flags, CalibrationMsg, NavStateMsg, VelocityMsg,
-};
+use ldvnav_types::{calibration_flags, nav_flags, velocity_flags, CalibrationMsg, NavStateMsg};
 use nav_core::earth;
 use nav_sim::drives;
 use std::time::Duration;
@@ -180,8 +178,8 @@ fn whole_pipeline_on_a_short_drive() {
     let cfg =
         fusiond::config::FusionConfig::from_toml(&std::fs::read_to_string(&d.config).unwrap())
             .unwrap();
-    let live = published(&log.records);
-    let again = replay(&log.records, &cfg);
+    let live = pipeline_replay::published(&log.records);
+    let again = pipeline_replay::replay(&log.records, &cfg);
     println!(
         "replayed the log: {} nav, {} velocity, {} calibration messages (live {}, {}, {})",
         again.0.len(),
@@ -349,98 +347,4 @@ fn mcap_views_follow_the_drive(records: &[Record], d: &common::Drive, dir: &std:
     ));
     let e = nav_core::rotation::euler_from_c_nb(&q.to_rotation_matrix().into_inner());
     assert!((e.yaw - last.euler_rad[2]).abs() < 1e-9 && (e.roll - last.euler_rad[0]).abs() < 1e-9);
-}
-
-/// fusiond's logged outputs, each as its exact text (Debug prints every
-/// float so that it reads back to the same bits) without the publisher's
-/// sequence number and clock.
-type Outputs = (Vec<String>, Vec<String>, Vec<String>);
-
-fn published(records: &[Record]) -> Outputs {
-    let mut o = Outputs::default();
-    for r in records {
-        match r {
-            Record::Nav(m) => o.0.push(format!(
-                "{:?}",
-                NavStateMsg {
-                    seq: 0,
-                    t_ns: 0,
-                    ..*m
-                }
-            )),
-            Record::Velocity(m) => o.1.push(format!(
-                "{:?}",
-                VelocityMsg {
-                    seq: 0,
-                    t_ns: 0,
-                    ..*m
-                }
-            )),
-            Record::Calibration(m) => o.2.push(cal_text(m)),
-            _ => {}
-        }
-    }
-    o
-}
-
-/// A calibration message without the publisher's fields and without the
-/// generation of the last save: the shell's file writes, on its wall-clock
-/// save period, not the engine's computation.
-fn cal_text(m: &CalibrationMsg) -> String {
-    format!(
-        "{:?}",
-        CalibrationMsg {
-            seq: 0,
-            t_ns: 0,
-            saved_generation: 0,
-            ..*m
-        }
-    )
-}
-
-/// The logged IMU and LDV samples through a new engine, in the order
-/// fusiond drains them (reception stamps, IMU first on a tie), each at its
-/// reception time, with the engine's clock tick after each.
-fn replay(records: &[Record], cfg: &fusiond::config::FusionConfig) -> Outputs {
-    let mut inputs: Vec<(u64, u8, &Record)> = records
-        .iter()
-        .filter_map(|r| match r {
-            Record::Imu(s) => Some((s.t_ns, 0, r)),
-            Record::Ldv(s) => Some((s.t_ns, 1, r)),
-            _ => None,
-        })
-        .collect();
-    inputs.sort_by_key(|x| (x.0, x.1));
-    let mut f = fusiond::engine::Fusion::new(cfg, None).unwrap();
-    let mut o = Outputs::default();
-    for (now, _, r) in inputs {
-        match r {
-            Record::Imu(s) => f.push_imu(s, now),
-            Record::Ldv(s) => f.push_ldv(s, now),
-            _ => unreachable!(),
-        }
-        f.tick(now);
-        while let Some(out) = f.pop_output() {
-            match out {
-                Out::Nav(m) => o.0.push(format!(
-                    "{:?}",
-                    NavStateMsg {
-                        seq: 0,
-                        t_ns: 0,
-                        ..m
-                    }
-                )),
-                Out::Velocity(m) => o.1.push(format!(
-                    "{:?}",
-                    VelocityMsg {
-                        seq: 0,
-                        t_ns: 0,
-                        ..m
-                    }
-                )),
-                Out::Calibration(m) => o.2.push(cal_text(&m)),
-            }
-        }
-    }
-    o
 }
