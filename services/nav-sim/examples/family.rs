@@ -1,12 +1,13 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipprior independent] [slipdist SIGMA_DEG] [rollconsider 0] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipprior independent] [slipdist SIGMA_DEG] [rollconsider 0] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [priorfactor F] [priorblocks N] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
 //! (`relaxing`: the first N realistic cars with their slip lagging over a distance (T.12a);
 //! `slipprior independent`: each slip gain its own prior (L.3a) instead of the tied one (L.3d), with
 //! `slipdist` the prior of the gains over distance (0, off, by default); `rollconsider 0`: the roll
 //! axis's depth estimated instead of considered (L.3e);
 //! `nhc`: the NHC rows' configured sigma, the start of (L.10e), `nhclat` the lateral row's alone,
-//! `nhcmin` their smallest measured sigma over it (L.10c); `per`: readings per update,
+//! `nhcmin` their smallest measured sigma over it (L.10c); `priorfactor` / `priorblocks`: the NHC rows' prior
+//! correlation factor and its weight in blocks (L.10e); `per`: readings per update,
 //! (L.15b); default the model's; `worder`: the order of the NHC rows' AR noise model, `whiten 0`:
 //! the rows not prewhitened (L.10h); `car 0` / `imu 0` / `time 0`: without the car / IMU / time states; `rollaxis`: the
 //! roll axis depth's prior mean, `rollright` the sigma of its offset to the right; for probing).
@@ -97,6 +98,14 @@ fn main() {
     if get("whiten", "1") == "0" {
         // whiten 0: the NHC rows not prewhitened (L.10h), for probing.
         base.row_noise.whiten = nav_core::row_whiten::WhitenConfig::off();
+    }
+    if let Ok(f) = get("priorfactor", "").parse::<f64>() {
+        // priorfactor F: the NHC rows' prior correlation factor (L.10e).
+        base.row_noise.prior_factor_nhc = f;
+    }
+    if let Ok(n) = get("priorblocks", "").parse::<u32>() {
+        // priorblocks N: that prior's weight in blocks of each length (L.10e).
+        base.row_noise.prior_blocks = n;
     }
     if let Ok(n) = get("per", "").parse::<u32>() {
         base.readings_per_update = n;

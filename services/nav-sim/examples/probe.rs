@@ -36,6 +36,14 @@ fn main() {
             w if w.starts_with("lat=") => {
                 d.road.lateral_rms_mps = w[4..].parse().expect("lat=M_PER_S")
             }
+            w if w.starts_with("roadpitch=") => {
+                // roadpitch=DEG: the road's pitch noise rms, deg (with `ideal` first: alone).
+                d.road.pitch_rms_rad = w[10..].parse::<f64>().expect("roadpitch=DEG").to_radians()
+            }
+            w if w.starts_with("pitchhz=") => {
+                // pitchhz=HZ: the suspension's pitch mode (0: static, as `staticpitch`).
+                d.pitch_freq_hz = w[8..].parse().expect("pitchhz=HZ")
+            }
             w if w.starts_with("lag=") => {
                 d.slip_lag_s = w[4..].parse().expect("lag=SECONDS");
                 d.slip_relax_m = 0.0
