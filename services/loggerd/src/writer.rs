@@ -17,13 +17,13 @@ use crossbeam_channel::{bounded, Sender};
 use ldvnav_log::{LogError, Record};
 use std::thread::JoinHandle;
 
-/// Records the channel holds: 4 s of a 20x replay (about 16 000 records per
-/// second over all services), over a minute live.
-pub const QUEUE_RECORDS: usize = 1 << 16;
+/// Records the channel holds: 4 s of a 10x replay (about 8 000 records per
+/// second over all services), 2 s at 20x, 40 s live.
+pub const QUEUE_RECORDS: usize = 1 << 15;
 
 // A record by value, not boxed: boxing would allocate per record. The
-// channel's slots are the size of the largest record (about 260 bytes):
-// [`QUEUE_RECORDS`] of them are 17 MB, allocated once.
+// channel's slots are the size of the largest record (about 270 bytes):
+// [`QUEUE_RECORDS`] of them are 9 MB, allocated (and touched) once.
 #[allow(clippy::large_enum_variant)]
 enum Cmd {
     Append(Record),
