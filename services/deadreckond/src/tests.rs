@@ -42,18 +42,23 @@ fn vel(k: u64) -> VelocityMsg {
     }
 }
 
-/// Run 400 epochs with a reading at every second one, delivered in
-/// batches of `batch` epochs with the batch's readings first (as the
-/// process drains its queues): readings then arrive before IMU epochs
-/// that precede them.
-fn run(batch: u64) -> Vec<DrMsg> {
-    let mut svc = DrService::new(MeasOptions {
+/// A reckoning with the paper's carrier-centre model, exact rotations.
+fn service() -> DrService {
+    DrService::new(MeasOptions {
         model: nav_core::calib::LdvModelKind::CarrierCentre,
         exact_rotation: true,
         slip_state: false,
         pitch_state: false,
         car_states: false,
-    });
+    })
+}
+
+/// Run 400 epochs with a reading at every second one, delivered in
+/// batches of `batch` epochs with the batch's readings first (as the
+/// process drains its queues): readings then arrive before IMU epochs
+/// that precede them.
+fn run(batch: u64) -> Vec<DrMsg> {
+    let mut svc = service();
     svc.push_nav(&start_nav());
     // The start epoch (readings before the start are not used).
     assert!(svc.push_imu(&imu(0), u64::MAX).is_none());
@@ -89,13 +94,7 @@ fn readings_take_effect_in_time_order_whatever_the_arrival_order() {
 
 #[test]
 fn start_waits_for_its_imu_epoch() {
-    let mut svc = DrService::new(MeasOptions {
-        model: nav_core::calib::LdvModelKind::CarrierCentre,
-        exact_rotation: true,
-        slip_state: false,
-        pitch_state: false,
-        car_states: false,
-    });
+    let mut svc = service();
     let mut n = start_nav();
     n.source_seq = 3;
     svc.push_nav(&n);
