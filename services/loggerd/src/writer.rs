@@ -3,9 +3,9 @@
 //!
 //! An `fdatasync` while the machine writes back other data (a build, another
 //! process's log) can take a second or more, and a `write` into a full page
-//! cache is throttled as long. On loggerd's one thread that stall stopped
+//! cache is throttled as long. On loggerd's one thread that stall stops
 //! the draining of the subscriptions, and a fast replay's subscriber
-//! buffers (0.5 s of wall time at 10x) overflowed: records lost to the disk,
+//! buffers (0.5 s of wall time at 10x) overflow: records lost to the disk,
 //! not to the system. Here the receiving loop hands each record by value to
 //! a bounded crossbeam channel and a writer thread appends, syncs and rotates;
 //! a stall only fills the channel ([`QUEUE_RECORDS`], seconds of a fast
@@ -72,10 +72,13 @@ impl LogThread {
 
     /// Ask for the periodic work (sync, rotation) at `mono_ns`.
     pub fn maintain(&mut self, mono_ns: u64) -> Result<(), LogError> {
-        if let Some(tx) = &self.tx {
-            self.peak_queued = self.peak_queued.max(tx.len());
-        }
+        self.peak_queued = self.peak_queued.max(self.queued());
         self.send(Cmd::Maintain(mono_ns))
+    }
+
+    /// Records waiting in the channel now.
+    pub fn queued(&self) -> usize {
+        self.tx.as_ref().map_or(0, Sender::len)
     }
 
     /// Write what is queued, sync, and return the log (its counts and files).

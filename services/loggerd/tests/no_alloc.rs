@@ -56,10 +56,13 @@ fn append_and_sync_allocate_nothing_per_record() {
 #[test]
 fn handing_records_to_the_writer_thread_allocates_nothing_per_record() {
     // The receiving loop's side of `loggerd::writer`: a send into the
-    // channel of loggerd's size. The writer thread's side is the test above.
-    // (A send into a full channel, a disk stalled for seconds, waits in
-    // crossbeam's parking, which was seen to allocate 0-2 times over 200 000
-    // such waits: a wait for the disk, not the hot path.)
+    // channel of loggerd's size, never full here. The writer thread's side
+    // is the test above. A send into a full channel (the disk stalled for
+    // seconds) waits in crossbeam's parking, which is not measured: its
+    // first wait on a thread allocates twice (its context and waker entry),
+    // and with a 16-record channel, waiting on nearly every send, 2
+    // allocations were seen in 1 of 4 runs of 50 000 records even after
+    // that. A wait for the disk, not the hot path.
     let dir = tempfile::tempdir().unwrap();
     let log = RotatingLog::new(
         RotateConfig {
@@ -84,8 +87,19 @@ fn handing_records_to_the_writer_thread_allocates_nothing_per_record() {
         w.append(rec(k)).unwrap(); // warm-up
     }
     w.maintain(2).unwrap();
+    // Let the writer empty the channel, so that the 30 000 records below
+    // (fewer than its 32 768 slots) never find it full.
+    let t0 = std::time::Instant::now();
+    while w.queued() > 0 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "the writer is stuck"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    assert!(30_000 < loggerd::writer::QUEUE_RECORDS);
     let before = count_alloc::allocations();
-    for k in 1000..51_000 {
+    for k in 1000..31_000 {
         w.append(rec(k)).unwrap();
         if k % 100 == 0 {
             w.maintain(k).unwrap();
@@ -93,7 +107,7 @@ fn handing_records_to_the_writer_thread_allocates_nothing_per_record() {
     }
     let n = count_alloc::allocations() - before;
     let log = w.finish().unwrap();
-    println!("50 000 records handed to the writer thread: {n} allocations");
+    println!("30 000 records handed to the writer thread: {n} allocations");
     assert_eq!(n, 0);
-    assert_eq!(log.records, 51_000);
+    assert_eq!(log.records, 31_000);
 }
