@@ -97,7 +97,7 @@ fn handing_records_to_the_writer_thread_allocates_nothing_per_record() {
         );
         std::thread::sleep(Duration::from_millis(1));
     }
-    assert!(30_000 < loggerd::writer::QUEUE_RECORDS);
+    const { assert!(30_000 < loggerd::writer::QUEUE_RECORDS) };
     let before = count_alloc::allocations();
     for k in 1000..31_000 {
         w.append(rec(k)).unwrap();
