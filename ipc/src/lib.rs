@@ -8,7 +8,7 @@
 //! leftovers, and the CLOCK_MONOTONIC reception clock. No sd-notify, no
 //! journald: apps link this and the types only (daemons add `ldvnav-daemon`).
 #![forbid(unsafe_code)]
-use iceoryx2::node::{NodeState, NodeView};
+use iceoryx2::node::{NodeState, NodeView, NodeWaitFailure};
 use iceoryx2::port::backpressure_strategy::BackpressureStrategy;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
@@ -162,7 +162,26 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
         .map_err(|e| IpcError::Node(s.node_name.clone(), format!("{e:?}")))?;
     // Dead-node cleanup: removes only resources whose owner process is gone.
     let _ = node.try_cleanup_dead_nodes();
+    catch_termination(&node)?;
     Ok(node)
+}
+
+/// Installs iceoryx2's SIGTERM / SIGINT handler now. iceoryx2 installs it
+/// lazily, at the first wait on a node or a WaitSet; until then a SIGTERM
+/// kills the process with the default action: no last status, no exit line.
+/// A driver on a busy bus waits only every `SIGNAL_CHECK_POLLS` inputs, so
+/// that window lasted the whole of a 400-frame vcan replay in CI. A request
+/// the first check catches (one that arrived in the instant after the handler
+/// went in) is raised again, so the process's own next wait sees it.
+fn catch_termination(node: &Node<ipc::Service>) -> Result<(), IpcError> {
+    use nix::sys::signal::{raise, Signal};
+    use std::time::Duration;
+    let again = match node.wait(Duration::ZERO) {
+        Ok(()) => return Ok(()),
+        Err(NodeWaitFailure::TerminationRequest) => Signal::SIGTERM,
+        Err(NodeWaitFailure::Interrupt) => Signal::SIGINT,
+    };
+    raise(again).map_err(|e| IpcError::Node("signal handler".into(), format!("raise: {e}")))
 }
 
 /// The iceoryx2 nodes under one prefix, by state.
