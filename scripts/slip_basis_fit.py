@@ -26,22 +26,27 @@ def fit_error(true, cols):
     return np.abs(a @ x - b).max() / 10.0
 
 
-def worst(time_lags, relax_m, t0, t_in=0.0):
-    """`t0`: added to the lags over distance; `t_in`: a low-pass before them."""
-    cols = [np.ones_like(W) + 0j] + [lag(t) for t in time_lags]
+def worst(time_lags, relax_m, t0, t_in=0.0, t_dir=0.0):
+    """`t0`: added to the lags over distance; `t_in`: a low-pass before them;
+    `t_dir`: a low-pass on the direct term."""
+    cols = [lag(t_dir)] + [lag(t) for t in time_lags]
     cols += [lag(t_in) * lag(t0 + l / np.hypot(V, 1.0)) for l in relax_m]
     fixed = max(fit_error(lag(t), cols) for t in np.linspace(0.05, 0.5, 19))
     relax = max(fit_error(lag(l / V), cols) for l in np.linspace(0.3, 1.5, 13))
     return fixed, relax
 
 
-for name, tl, rl, t0, t_in in [
-    ("time lags (0.18, 0.45) s alone", [0.18, 0.45], [], 0.0, 0.0),
-    ("+ L / v, L = 1.0 m", [0.18, 0.45], [1.0], 0.0, 0.0),
-    ("+ L / v, L = (0.5, 1.3) m", [0.18, 0.45], [0.5, 1.3], 0.0, 0.0),
-    ("+ 0.1 s + L / v, L = (0.7, 1.1) m", [0.18, 0.45], [0.7, 1.1], 0.1, 0.0),
-    ("+ LP 0.1 s, then L / v, L = (0.7, 1.1) m", [0.18, 0.45], [0.7, 1.1], 0.0, 0.1),
-    ("+ LP 0.15 s, then L / v, L = (0.7, 1.1) m (the code)", [0.18, 0.45], [0.7, 1.1], 0.0, 0.15),
+for name, tl, rl, t0, t_in, t_dir in [
+    ("time lags (0.18, 0.45) s alone", [0.18, 0.45], [], 0.0, 0.0, 0.0),
+    ("+ L / v, L = 1.0 m", [0.18, 0.45], [1.0], 0.0, 0.0, 0.0),
+    ("+ L / v, L = (0.5, 1.3) m", [0.18, 0.45], [0.5, 1.3], 0.0, 0.0, 0.0),
+    ("+ 0.1 s + L / v, L = (0.7, 1.1) m", [0.18, 0.45], [0.7, 1.1], 0.1, 0.0, 0.0),
+    ("+ LP 0.1 s, then L / v, L = (0.7, 1.1) m", [0.18, 0.45], [0.7, 1.1], 0.0, 0.1, 0.0),
+    ("+ LP 0.15 s, then L / v, L = (0.7, 1.1) m (the code)", [0.18, 0.45], [0.7, 1.1], 0.0, 0.15, 0.0),
+    ("  and the direct term through 0.03 s", [0.18, 0.45], [0.7, 1.1], 0.0, 0.15, 0.03),
+    ("  and the direct term through 0.035 s", [0.18, 0.45], [0.7, 1.1], 0.0, 0.15, 0.035),
+    ("  and the direct term through 0.05 s", [0.18, 0.45], [0.7, 1.1], 0.0, 0.15, 0.05),
+    ("  and the direct term through 0.08 s", [0.18, 0.45], [0.7, 1.1], 0.0, 0.15, 0.08),
 ]:
-    f, r = worst(tl, rl, t0, t_in)
+    f, r = worst(tl, rl, t0, t_in, t_dir)
     print(f"{name:52s} fixed lags {100 * f:4.1f} %   relaxation {100 * r:4.1f} %")

@@ -1,6 +1,6 @@
 //! The Monte-Carlo over the family of cars, long version (docs/ldv-filter.md,
 //! "Honesty by Monte-Carlo"):
-//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipprior independent] [slipdist SIGMA_DEG] [rollconsider 0] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [priorfactor F] [priorblocks N] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
+//! `cargo run --release -p nav-sim --example family -- [realistic N] [ideal N] [relaxing N] [slipprior independent] [slipdist SIGMA_DEG] [slipsigma SIGMA_DEG] [rollconsider 0] [model default|paper] [first SEED] [length paper|tier] [spec default|nodrift] [nhc SIGMA_MPS] [nhclat SIGMA_MPS] [nhcmin RATIO] [priorfactor F] [priorblocks N] [per N] [worder N] [whiten 0] [car 0] [imu 0] [time 0] [rollaxis MEAN_M] [rollright SIGMA_M]`
 //! (`relaxing`: the first N realistic cars with their slip lagging over a distance (T.12a);
 //! `slipprior independent`: each slip gain its own prior (L.3a) instead of the tied one (L.3d), with
 //! `slipdist` the prior of the gains over distance (0, off, by default); `rollconsider 0`: the roll
@@ -57,6 +57,10 @@ fn main() {
     if let Ok(g) = get("slipdist", "").parse::<f64>() {
         // slipdist SIGMA_DEG: the prior of each slip gain over distance, deg per m/s^2 (L.3a).
         base.prior_sigma.slip_dist = g.to_radians();
+    }
+    if let Ok(g) = get("slipsigma", "").parse::<f64>() {
+        // slipsigma SIGMA_DEG: the slip gain's prior sigma, deg per m/s^2 (L.3d).
+        base.prior_sigma.slip = g.to_radians();
     }
     if get("slipprior", "tied") == "independent" {
         // slipprior independent: each slip gain its own prior (L.3a), the

@@ -152,6 +152,8 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         },
         roll_gain: car.roll_gain,
         roll_axis_right: car.roll_axis_right,
+        slip: car.slip,
+        slip_lagged: car.slip_lagged,
         slip_dist: car.slip_dist,
         slip_prior: car.slip_prior,
         ..mc_prior_sigma()
