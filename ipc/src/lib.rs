@@ -168,9 +168,9 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
 
 /// Installs iceoryx2's SIGTERM / SIGINT handler now. iceoryx2 installs it
 /// lazily, at the first wait on a node or a WaitSet; until then a SIGTERM
-/// kills the process with the default action: no last status, no exit line.
-/// A driver on a busy bus waits only every `SIGNAL_CHECK_POLLS` inputs, so
-/// that window lasted the whole of a 400-frame vcan replay in CI. A request
+/// kills the process with the default action: no last status, no exit line
+/// (seen in CI: the vcan driver, busy with every frame of a 400-frame replay,
+/// had not waited yet when the test stopped it). A request
 /// the first check catches (one that arrived in the instant after the handler
 /// went in) is raised again, so the process's own next wait sees it.
 fn catch_termination(node: &Node<ipc::Service>) -> Result<(), IpcError> {

@@ -19,7 +19,7 @@ pub use device_clock::DeviceClock;
 pub use error::DriverError;
 pub use pace::{Due, ReplayPace};
 pub use shell::{
-    Codec, Counts, Rx, Shell, Step, OPEN_RETRY, SIGNAL_CHECK_POLLS, STATUS_CHECK_POLLS,
-    STATUS_PERIOD_NS,
+    Codec, Counts, Rx, Shell, Step, OPEN_RETRY, SIGNAL_CHECK_NS, SIGNAL_CHECK_POLLS,
+    STATUS_CHECK_POLLS, STATUS_PERIOD_NS,
 };
 pub use source::{Event, Scripted, Source};

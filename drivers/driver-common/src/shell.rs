@@ -14,8 +14,16 @@ use std::time::Duration;
 
 /// `DriverStatus` period, ns.
 pub const STATUS_PERIOD_NS: u64 = 1_000_000_000;
-/// A source that is never idle is checked for signals every this many polls.
+/// A source that is never idle (a live bus whose every read returns an
+/// input) is checked for signals when [`SIGNAL_CHECK_NS`] has passed, seen at
+/// the clock read of every [`STATUS_CHECK_POLLS`] inputs, and at least
+/// every this many polls (a test clock that stands still).
 pub const SIGNAL_CHECK_POLLS: u64 = 1024;
+/// How long a busy source goes between two signal checks, ns: a stop is
+/// seen within about this plus [`STATUS_CHECK_POLLS`] inputs (0.16 s of a
+/// 100 Hz serial port). A check by poll count alone (every 1024) was 10 s
+/// of a live LDV and 5 s of a 200 Hz CAN IMU.
+pub const SIGNAL_CHECK_NS: u64 = 50_000_000;
 /// The status period is checked while idle and every this many inputs (a
 /// clock read per input would cost more than the decoding; 16 reads of a
 /// 100 Hz serial port are 0.16 s, so the status stays close to once a second).
@@ -105,6 +113,10 @@ pub struct Shell<C: Codec> {
     status: EventPublisher<DriverStatus>,
     clock: fn() -> u64,
     last_status_ns: Option<u64>,
+    /// The clock at the last status check, ns.
+    last_clock_ns: u64,
+    /// The clock at the last signal check of a busy source, ns.
+    last_signal_ns: u64,
     open_failures: u64,
     polls: u64,
 }
@@ -118,6 +130,8 @@ impl<C: Codec> Shell<C> {
             status: EventPublisher::open(node)?,
             clock: monotonic_ns,
             last_status_ns: None,
+            last_clock_ns: 0,
+            last_signal_ns: 0,
             open_failures: 0,
             polls: 0,
         })
@@ -180,6 +194,7 @@ impl<C: Codec> Shell<C> {
         force: bool,
     ) -> Result<bool, DriverError> {
         let now = (self.clock)();
+        self.last_clock_ns = now;
         if !force
             && self
                 .last_status_ns
@@ -253,8 +268,8 @@ impl<C: Codec> Shell<C> {
 
     /// The driver's loop: READY, then [`Shell::turn`], sleeping while the
     /// source is idle and pinging the watchdog, until the recording ends or a
-    /// signal arrives (checked while idle and every [`SIGNAL_CHECK_POLLS`]
-    /// inputs); then STOPPING, a last status with the link down and the exit
+    /// signal arrives (checked while idle and, while busy, every
+    /// [`SIGNAL_CHECK_NS`]); then STOPPING, a last status with the link down and the exit
     /// line.
     pub fn run<S: Source<Item = C::Input> + ?Sized>(
         &mut self,
@@ -270,9 +285,7 @@ impl<C: Codec> Shell<C> {
             };
             match step {
                 Step::Busy => {
-                    if self.polls.is_multiple_of(SIGNAL_CHECK_POLLS)
-                        && node.wait(Duration::ZERO).is_err()
-                    {
+                    if self.signal_check_due() && node.wait(Duration::ZERO).is_err() {
                         break Ok(());
                     }
                 }
@@ -293,6 +306,19 @@ impl<C: Codec> Shell<C> {
         tracing::info!(published = self.published(), "stopped: {summary}");
         println!("published {} samples ({summary})", self.published());
         ended
+    }
+
+    /// Whether a busy loop checks for signals now: [`SIGNAL_CHECK_NS`]
+    /// after the last check by the clock [`Shell::turn`] read (every
+    /// [`STATUS_CHECK_POLLS`] inputs), or every [`SIGNAL_CHECK_POLLS`].
+    fn signal_check_due(&mut self) -> bool {
+        let by_time = self.polls.is_multiple_of(STATUS_CHECK_POLLS)
+            && self.last_clock_ns.saturating_sub(self.last_signal_ns) >= SIGNAL_CHECK_NS;
+        if by_time || self.polls.is_multiple_of(SIGNAL_CHECK_POLLS) {
+            self.last_signal_ns = self.last_clock_ns;
+            return true;
+        }
+        false
     }
 
     /// The exit line's counters: the codec's, then the source's.
