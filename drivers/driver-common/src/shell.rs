@@ -22,7 +22,7 @@ pub const SIGNAL_CHECK_POLLS: u64 = 1024;
 /// How long a busy source goes between two signal checks, ns: a stop is
 /// seen within about this plus [`STATUS_CHECK_POLLS`] inputs (0.16 s of a
 /// 100 Hz serial port). A check by poll count alone (every 1024) was 10 s
-/// of a live LDV and 5 s of a 200 Hz CAN IMU.
+/// of a live 100 Hz LDV and 5 s of a CAN IMU sending 200 frames a second.
 pub const SIGNAL_CHECK_NS: u64 = 50_000_000;
 /// The status period is checked while idle and every this many inputs (a
 /// clock read per input would cost more than the decoding; 16 reads of a
@@ -269,8 +269,8 @@ impl<C: Codec> Shell<C> {
     /// The driver's loop: READY, then [`Shell::turn`], sleeping while the
     /// source is idle and pinging the watchdog, until the recording ends or a
     /// signal arrives (checked while idle and, while busy, every
-    /// [`SIGNAL_CHECK_NS`]); then STOPPING, a last status with the link down and the exit
-    /// line.
+    /// [`SIGNAL_CHECK_NS`]); then STOPPING, a last status with the link down
+    /// and the exit line.
     pub fn run<S: Source<Item = C::Input> + ?Sized>(
         &mut self,
         node: &Node<ipc::Service>,
