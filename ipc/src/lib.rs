@@ -162,11 +162,21 @@ pub fn node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
         .map_err(|e| IpcError::Node(s.node_name.clone(), format!("{e:?}")))?;
     // Dead-node cleanup: removes only resources whose owner process is gone.
     let _ = node.try_cleanup_dead_nodes();
+    Ok(node)
+}
+
+/// [`node`] for one of the system's own long-running processes (drivers,
+/// daemons): with SIGTERM / SIGINT caught from now on, reported at its next
+/// wait. An app's [`node`] keeps the default actions until it first waits
+/// on the node or a WaitSet (iceoryx2's behaviour), so a polling app still
+/// ends on Ctrl-C.
+pub fn service_node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
+    let node = node(s)?;
     catch_termination(&node)?;
     Ok(node)
 }
 
-/// Installs iceoryx2's SIGTERM / SIGINT handler now. iceoryx2 installs it
+/// Installs iceoryx2's SIGTERM / SIGINT handler now ([`service_node`]). iceoryx2 installs it
 /// lazily, at the first wait on a node or a WaitSet; until then a SIGTERM
 /// kills the process with the default action: no last status, no exit line
 /// (seen in CI: the vcan driver, busy with every frame of a 400-frame replay,

@@ -9,7 +9,7 @@ use anyhow::{bail, Context, Result};
 use clap::Parser;
 use driver_common::{ReplayArgs, Shell};
 use imu_can::source::{Live, Replay};
-use ldvnav_ipc::{node, IpcSettings};
+use ldvnav_ipc::{service_node, IpcSettings};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -36,7 +36,7 @@ fn main() -> Result<()> {
         bail!("--config: this driver's configuration is its --dbc-map file");
     }
     let codec = can_speed::SpeedCodec::open(&a.dbc_map)?;
-    let node = node(&IpcSettings::from_env("can-speed-driver")?)?;
+    let node = service_node(&IpcSettings::from_env("can-speed-driver")?)?;
     let mut shell = Shell::open(&node, codec)?;
     if let Some(path) = &a.common.replay {
         let mut src = Replay::open(

@@ -12,7 +12,7 @@ use iceoryx2::prelude::{ipc, Node};
 use imu_can::candump::RxFrame;
 use imu_can::source::{Live, Replay};
 use imu_can::{CanIds, DbcImuCodec, ImuCodec, ImuConfig};
-use ldvnav_ipc::{node, IpcSettings};
+use ldvnav_ipc::{service_node, IpcSettings};
 use ldvnav_types::ImuSample;
 use std::path::PathBuf;
 
@@ -46,7 +46,7 @@ fn run(a: RunArgs) -> Result<()> {
     let mut cfg: ImuConfig = load_config(a.common.config.as_deref())?;
     cfg.iface = a.iface.or(cfg.iface);
     cfg.replay_speed = a.common.speed.unwrap_or(cfg.replay_speed);
-    let node = node(&IpcSettings::from_env("imu-can-driver")?)?;
+    let node = service_node(&IpcSettings::from_env("imu-can-driver")?)?;
     if let Some(map) = &a.dbc_map {
         let codec = DbcImuCodec::open(map)?;
         return serve(&node, codec, &a.common, &cfg);

@@ -9,7 +9,7 @@ use driver_common::{load_config, ReplayArgs, Shell};
 use ldv_serial::capture::{CaptureReader, CaptureWriter};
 use ldv_serial::source::{CaptureReplay, Recording, SerialLive};
 use ldv_serial::{LdvCodec, LdvConfig};
-use ldvnav_ipc::{monotonic_ns, node, IpcSettings};
+use ldvnav_ipc::{monotonic_ns, service_node, IpcSettings};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -52,7 +52,7 @@ fn run(a: RunArgs) -> Result<()> {
     if a.record.is_some() && a.common.replay.is_some() {
         bail!("--record applies to a live port, not to --replay");
     }
-    let node = node(&IpcSettings::from_env("ldv-serial-driver")?)?;
+    let node = service_node(&IpcSettings::from_env("ldv-serial-driver")?)?;
     let mut shell = Shell::open(&node, LdvCodec::new())?;
     if let Some(path) = &a.common.replay {
         let f = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;

@@ -6,7 +6,7 @@
 use driver_common::{Event, Shell, Source, SIGNAL_CHECK_NS, STATUS_CHECK_POLLS};
 use ldv_serial::proto::{status, FRAME_LEN};
 use ldv_serial::{LdvCodec, LdvFrame};
-use ldvnav_ipc::{monotonic_ns, node, IpcSettings};
+use ldvnav_ipc::{monotonic_ns, service_node, IpcSettings};
 use nix::sys::signal::{kill, Signal};
 use nix::unistd::Pid;
 use std::time::{Duration, Instant};
@@ -42,7 +42,7 @@ impl Source for BusyPort {
 
 #[test]
 fn a_busy_driver_stops_soon_after_sigterm() {
-    let n = node(&IpcSettings {
+    let n = service_node(&IpcSettings {
         node_name: "busy-sigterm".into(),
         prefix: format!("ldvt_busy_sigterm_{}_", std::process::id()),
         root: None,

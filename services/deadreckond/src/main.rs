@@ -9,8 +9,8 @@ use clap::Parser;
 use deadreckond::DrService;
 use ldvnav_daemon::{init_logging, SystemdNotifier};
 use ldvnav_ipc::{
-    attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
-    Wakeable,
+    attach, monotonic_ns, service_node, wait_once, waitset, EventPublisher, EventSubscriber,
+    IpcSettings, Wakeable,
 };
 use ldvnav_types::{CalibrationMsg, DrMsg, ImuSample, LdvSample, NavStateMsg, VelocityMsg};
 use std::time::{Duration, Instant};
@@ -43,7 +43,7 @@ fn run(cli: &Cli) -> Result<()> {
     if cli.no_raw_fallback {
         svc = svc.without_raw_fallback();
     }
-    let node = node(&IpcSettings::from_env("deadreckond")?)?;
+    let node = service_node(&IpcSettings::from_env("deadreckond")?)?;
     // Woken by fusiond's velocity (100 Hz) and calibration only; the IMU
     // and nav streams are drained at each wake-up without listeners of
     // their own (a third of the wake-ups; docs/services.md).

@@ -19,7 +19,8 @@ use iceoryx2::prelude::*;
 use ldvnav_daemon::{init_logging, SystemdNotifier};
 use ldvnav_foxglove::{wall_ns, Forwarder, Settings};
 use ldvnav_ipc::{
-    attach, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings, Message, Wakeable,
+    attach, monotonic_ns, service_node, wait_once, waitset, EventSubscriber, IpcSettings, Message,
+    Wakeable,
 };
 use ldvnav_log::Record;
 use ldvnav_types::*;
@@ -119,7 +120,7 @@ fn run(cli: &Cli) -> Result<()> {
         poll_ms: cli.poll_ms,
     };
     set.check()?;
-    let node = node(&IpcSettings::from_env("ldvnav-foxglove")?)?;
+    let node = service_node(&IpcSettings::from_env("ldvnav-foxglove")?)?;
     let feeds: Vec<Box<dyn Feed>> = vec![
         feed::<NavStateMsg>(&node, false, Record::Nav, |m| m.t_ns)?,
         feed::<DrMsg>(&node, false, Record::Dr, |m| m.t_ns)?,

@@ -11,8 +11,8 @@ use fusiond::engine::{Fusion, Out, StreamCounts};
 use fusiond::persist::{self, Loaded};
 use ldvnav_daemon::{init_logging, SystemdNotifier};
 use ldvnav_ipc::{
-    attach, monotonic_ns, node, wait_once, waitset, EventPublisher, EventSubscriber, IpcSettings,
-    Wakeable,
+    attach, monotonic_ns, service_node, wait_once, waitset, EventPublisher, EventSubscriber,
+    IpcSettings, Wakeable,
 };
 use ldvnav_types::{
     alarms, CalibrationMsg, FusionStatus, ImuSample, LdvSample, NavStateMsg, VelocityMsg,
@@ -127,7 +127,7 @@ fn run(cli: &Cli) -> Result<()> {
     let file_bad = matches!(loaded, Loaded::SetAside { .. });
     let mut engine = Fusion::new(&cfg, prior.map(|c| &**c))?;
 
-    let node = node(&IpcSettings::from_env("fusiond")?)?;
+    let node = service_node(&IpcSettings::from_env("fusiond")?)?;
     let imu = EventSubscriber::<ImuSample>::open(&node)?;
     let ldv = EventSubscriber::<LdvSample>::open(&node)?;
     let mut pubs = Publishers {

@@ -11,8 +11,8 @@ use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
 use ldvnav_daemon::{init_logging, SystemdNotifier};
 use ldvnav_ipc::{
-    attach, monotonic_ns, node, wait_once, waitset, EventSubscriber, IpcSettings, Sequenced,
-    Wakeable,
+    attach, monotonic_ns, service_node, wait_once, waitset, EventSubscriber, IpcSettings,
+    Sequenced, Wakeable,
 };
 use ldvnav_log::Record;
 use ldvnav_types::*;
@@ -128,7 +128,7 @@ fn sub<T: std::fmt::Debug + ZeroCopySend + Copy + Sequenced + 'static>(
 }
 
 fn run(cli: &Cli) -> Result<()> {
-    let node = node(&IpcSettings::from_env("loggerd")?)?;
+    let node = service_node(&IpcSettings::from_env("loggerd")?)?;
     use service as s;
     let (y, p) = (Wake::Yes, Wake::Polled);
     let taps: Vec<Box<dyn Tap>> = vec![
