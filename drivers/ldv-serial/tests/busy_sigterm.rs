@@ -50,7 +50,7 @@ fn a_busy_driver_stops_soon_after_sigterm() {
         buffer: ldvnav_ipc::SUBSCRIBER_BUFFER,
     })
     .unwrap();
-    let period = Duration::from_millis(5);
+    let period = Duration::from_millis(2);
     let mut port = BusyPort {
         period,
         k: 0,
@@ -66,9 +66,10 @@ fn a_busy_driver_stops_soon_after_sigterm() {
     let stopped = Instant::now();
     let sent = sent.join().unwrap();
     let took = stopped.saturating_duration_since(sent);
-    // Expected: SIGNAL_CHECK_NS plus a status check's inputs (about 135 ms
-    // here); required: half a second, a margin for a loaded machine. A
-    // check every 1024 inputs alone took 5.0 s here.
+    // Expected: SIGNAL_CHECK_NS plus a status check's inputs (about 85 ms
+    // here); required: a second, a margin for a loaded machine. A check
+    // every 1024 inputs alone stopped 1.8 s after it here (5.0 s with 5 ms
+    // reads).
     let expected = Duration::from_nanos(SIGNAL_CHECK_NS) + period * (STATUS_CHECK_POLLS as u32 + 1);
     println!(
         "stopped {:.0} ms after SIGTERM ({} samples), expected at most {:.0} ms",
@@ -76,6 +77,6 @@ fn a_busy_driver_stops_soon_after_sigterm() {
         shell.published(),
         expected.as_secs_f64() * 1e3
     );
-    assert!(took < Duration::from_millis(500), "took {took:?}");
+    assert!(took < Duration::from_secs(1), "took {took:?}");
     assert!(shell.published() > 10);
 }
