@@ -176,22 +176,22 @@ pub fn service_node(s: &IpcSettings) -> Result<Node<ipc::Service>, IpcError> {
     Ok(node)
 }
 
-/// Installs iceoryx2's SIGTERM / SIGINT handler now ([`service_node`]). iceoryx2 installs it
-/// lazily, at the first wait on a node or a WaitSet; until then a SIGTERM
-/// kills the process with the default action: no last status, no exit line
-/// (seen in CI: the vcan driver, busy with every frame of a 400-frame replay,
-/// had not waited yet when the test stopped it). A request
-/// the first check catches (one that arrived in the instant after the handler
-/// went in) is raised again, so the process's own next wait sees it.
+/// Installs iceoryx2's SIGTERM / SIGINT handler now ([`service_node`]).
+/// iceoryx2 installs it lazily, at the first wait on a node or a WaitSet;
+/// until then a SIGTERM kills the process with the default action: no last
+/// status, no exit line (seen in CI: the vcan driver, busy with every frame
+/// of a 400-frame replay, had not waited yet when the test stopped it). A
+/// termination request this first check catches (one that arrived in the
+/// instant after the handler went in; iceoryx2 reports SIGTERM and SIGINT
+/// alike) is raised again as SIGTERM, so the process's own next wait sees
+/// it. An `Interrupt` is an interrupted sleep (e.g. SIGCONT), not a request.
 fn catch_termination(node: &Node<ipc::Service>) -> Result<(), IpcError> {
     use nix::sys::signal::{raise, Signal};
-    use std::time::Duration;
-    let again = match node.wait(Duration::ZERO) {
-        Ok(()) => return Ok(()),
-        Err(NodeWaitFailure::TerminationRequest) => Signal::SIGTERM,
-        Err(NodeWaitFailure::Interrupt) => Signal::SIGINT,
-    };
-    raise(again).map_err(|e| IpcError::Node("signal handler".into(), format!("raise: {e}")))
+    match node.wait(std::time::Duration::ZERO) {
+        Ok(()) | Err(NodeWaitFailure::Interrupt) => Ok(()),
+        Err(NodeWaitFailure::TerminationRequest) => raise(Signal::SIGTERM)
+            .map_err(|e| IpcError::Node("signal handler".into(), format!("raise: {e}"))),
+    }
 }
 
 /// The iceoryx2 nodes under one prefix, by state.
