@@ -233,12 +233,19 @@ pub fn measure_with(
             // against the road r: their rate `w_rm_m` is the body's less its
             // part about the local vertical `up_m` (the road's turning, which
             // a rolled or pitched body also sees in its pitch and roll gyros).
+            // The roll axis's and the pitch centre's terms are `c_car w_rm_m`:
+            // in the road's axes O_g moves sideways by `hr w_r_y` and
+            // vertically by `-dp w_r_x + yr w_r_y`; the rolled body sees that
+            // vertical velocity also in its lateral axis, `-roll` times it
+            // (L.3f), as it sees the slip velocity in its vertical one.
             let w_rm_m = w - up_m * up_m.dot(&w);
+            let c_car = Mat3::new(roll * dp, hr - roll * yr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
             let u = Vec3::new(
-                s * v * v * w[2] + v * beta_lag + hr * w_rm_m[1],
+                s * v * v * w[2] + v * beta_lag,
                 v,
-                v * beta * roll - cp * v * af - v * theta_lag - dp * w_rm_m[0] + yr * w_rm_m[1],
-            ) + w.cross(&cal.l_bg_m);
+                v * beta * roll - cp * v * af - v * theta_lag,
+            ) + c_car * w_rm_m
+                + w.cross(&cal.l_bg_m);
             // d(v beta)/dv = beta + v s w_z.
             let dvb_dv = beta + s * v * w[2];
             let a = Vec3::new(
@@ -254,7 +261,6 @@ pub fn measure_with(
             // d w_rm_m / dw = I - up up^T, d w_rm_m / d up = -((up . w) I + up w^T).
             // (None without the car states: no term moves with `up_m`.)
             let g_k = opt.car_states.then(|| {
-                let c_car = Mat3::new(0.0, hr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
                 g_w += c_car * (Mat3::identity() - up_m * up_m.transpose());
                 -c_car * (Mat3::identity() * up_m.dot(&w) + up_m * w.transpose())
             });
@@ -276,10 +282,11 @@ pub fn measure_with(
                 for (i, x) in idx::SLIP_DIST.zip(&lp[2..]) {
                     h.set_column(i, &col(v * x, v * x * roll));
                 }
-                h.set_column(idx::ROLL_GAIN, &col(0.0, v * beta * lp[0]));
-                h.set_column(idx::ROLL_AXIS_Y, &col(0.0, w_rm_m[1]));
+                let vert_r = -dp * w_rm_m[0] + yr * w_rm_m[1];
+                h.set_column(idx::ROLL_GAIN, &col(-lp[0] * vert_r, v * beta * lp[0]));
+                h.set_column(idx::ROLL_AXIS_Y, &col(-roll * w_rm_m[1], w_rm_m[1]));
                 h.set_column(idx::ROLL_AXIS, &col(w_rm_m[1], 0.0));
-                h.set_column(idx::PITCH_CTR, &col(0.0, -w_rm_m[0]));
+                h.set_column(idx::PITCH_CTR, &col(roll * w_rm_m[0], -w_rm_m[0]));
                 h.set_column(idx::PITCH_MID, &col(0.0, -v * fp[0]));
                 h.set_column(idx::PITCH_SLOW, &col(0.0, -v * fp[1]));
             }
