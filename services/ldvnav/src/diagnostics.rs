@@ -19,6 +19,7 @@ pub const CAR_STATE_NAMES: [&str; nav_core::idx::N_CAR] = [
     "roll_axis_right_m",
     "slip_dist_short_rad_per_mps2",
     "slip_dist_long_rad_per_mps2",
+    "pitch_centre_below_m",
 ];
 
 /// Rows of the measurement in m axes.
@@ -184,7 +185,7 @@ pub fn print_diagnostics(st: &NavigatorState) {
     }
     for i in (0..nav_core::idx::N_CAR).filter(|&i| st.car_consider[i]) {
         println!(
-            "  {} not estimated (consider: prior {:.2} +- {:.2}); the vertical lever arms' sigmas carry it (L.3e)",
+            "  {} not estimated (consider: prior {:.2} +- {:.2}); the vertical lever arms' sigmas carry it (L.3e), (L.3f)",
             CAR_STATE_NAMES[i],
             st.cal.car_array()[i],
             st.car_sigma[i]

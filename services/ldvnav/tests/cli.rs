@@ -284,9 +284,13 @@ fn kfgins_increment_file_calibrates_like_the_csv() {
             text.contains("gyro_z_scale not estimated (consider"),
             "{text}"
         );
-        // So is the roll axis's depth (L.3e).
+        // So are the roll axis's and the pitch centre's depths (L.3e), (L.3f).
         assert!(
             text.contains("roll_axis_below_m not estimated (consider: prior 0.25 +- 0.15)"),
+            "{text}"
+        );
+        assert!(
+            text.contains("pitch_centre_below_m not estimated (consider: prior 0.20 +- 0.15)"),
             "{text}"
         );
         json(&o.join("calibration.json"))
@@ -324,19 +328,26 @@ fn kfgins_increment_file_calibrates_like_the_csv() {
     })
     .collect();
     assert_eq!(consider, [true, false, true, true, false], "{imu}");
-    // The car states: only the roll axis's depth is a consider state, and
-    // it ends at its prior (L.3e).
+    // The car states: only the roll axis's and the pitch centre's depths
+    // are consider states, and they end at their priors (L.3e), (L.3f).
     let car = a["car_states"].as_object().expect("car_states");
-    let flagged: Vec<&str> = car
+    let mut flagged: Vec<&str> = car
         .iter()
         .filter(|(_, v)| v["consider"].as_bool() == Some(true))
         .map(|(k, _)| k.as_str())
         .collect();
-    assert_eq!(flagged, ["roll_axis_below_m"], "{car:?}");
-    let roll = &car["roll_axis_below_m"];
-    assert_eq!(roll["value"].as_f64(), Some(0.25), "{roll}");
-    assert!(
-        (roll["sigma"].as_f64().unwrap() - 0.15).abs() < 1e-12,
-        "{roll}"
+    flagged.sort_unstable();
+    assert_eq!(
+        flagged,
+        ["pitch_centre_below_m", "roll_axis_below_m"],
+        "{car:?}"
     );
+    for (name, mean) in [("roll_axis_below_m", 0.25), ("pitch_centre_below_m", 0.2)] {
+        let x = &car[name];
+        assert_eq!(x["value"].as_f64(), Some(mean), "{name}: {x}");
+        assert!(
+            (x["sigma"].as_f64().unwrap() - 0.15).abs() < 1e-12,
+            "{name}: {x}"
+        );
+    }
 }

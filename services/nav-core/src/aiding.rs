@@ -12,47 +12,15 @@ use crate::idx;
 use crate::ldv_filter::{LdvFilter, LdvOutcome, XVec};
 use crate::ldv_meas::{
     accel_of_og_m, measure_with, misalignment, set_time_columns, slip_relax_taus, MeasInput,
-    PITCH_BASIS_S, PITCH_INPUT_S, SLIP_BASIS_S, SLIP_RELAX_INPUT_S,
+    PITCH_BASIS_S, PITCH_INPUT_S, PITCH_RESID_MAX_AGE_S, PITCH_RESID_MAX_RAD,
+    PITCH_RESID_SPEED_MPS, SLIP_BASIS_S, SLIP_RELAX_INPUT_S,
 };
 use crate::ldv_pair::{Group, Held, Reading};
+pub(crate) use crate::low_pass::LowPasses;
 use crate::mech::Strapdown;
 use crate::navigator::{CompensatedVelocity, LdvSample};
 use crate::stationary::StationaryDetector;
 use crate::types::{Mat3, Vec3};
-
-/// First-order low-passes of one signal with the time constants `taus`,
-/// eq. (L.3b): `x_j' = (x - x_j) / tau_j`, exact over each step; they start
-/// at the signal (and restart there after a gap of 0.5 s or more).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct LowPasses<const K: usize> {
-    x: [f64; K],
-    last_t: Option<f64>,
-}
-
-impl<const K: usize> LowPasses<K> {
-    /// Not started.
-    pub(crate) fn new() -> Self {
-        Self {
-            x: [0.0; K],
-            last_t: None,
-        }
-    }
-
-    /// Take `x` at `t`; the filtered values.
-    pub(crate) fn push(&mut self, t: f64, x: f64, taus: &[f64; K]) -> [f64; K] {
-        match self.last_t {
-            Some(t0) if t > t0 && t - t0 < 0.5 => {
-                let dt = t - t0;
-                for (xj, tau) in self.x.iter_mut().zip(taus) {
-                    *xj += (1.0 - (-dt / tau).exp()) * (x - *xj);
-                }
-            }
-            _ => self.x = [x; K],
-        }
-        self.last_t = Some(t);
-        self.x
-    }
-}
 
 /// The navigating state: SINS, filter, and what the LDV aiding keeps.
 #[derive(Clone)]
@@ -77,6 +45,9 @@ pub(crate) struct Aided {
     pub(crate) fwd_in: LowPasses<1>,
     /// A moving reading waiting for its partner (L.15b).
     pub(crate) held: Option<Held>,
+    /// The body's pitch against the road beyond the pitch basis, from the
+    /// last reading's vertical residual, rad, and that reading's time (L.3f).
+    pub(crate) pitch_resid: (f64, f64),
 }
 
 /// Whether a reading can be used now.
@@ -190,6 +161,13 @@ impl Aided {
         };
         let [f0, f1, f2] = a.fwd_lp.push(tau, accel_fwd_in, &PITCH_BASIS_S);
         let (accel_fwd_mps2, accel_fwd_lp_mps2) = (f0, [f1, f2]);
+        // (L.3f) the last reading's, if it is recent.
+        let (t_pr, pr) = a.pitch_resid;
+        let pitch_resid_rad = if (tau - t_pr).abs() < PITCH_RESID_MAX_AGE_S {
+            pr
+        } else {
+            0.0
+        };
         let inp = MeasInput {
             c_nb,
             v_n,
@@ -199,8 +177,19 @@ impl Aided {
             accel_fwd_mps2,
             accel_lat_lp_mps2,
             accel_fwd_lp_mps2,
+            pitch_resid_rad,
         };
         let mut m = measure_with(&inp, &a.filt.cal, &meas, &mis);
+        if meas.car_states {
+            // (L.3f) the vertical residual over the speed is pitch the basis
+            // does not explain (the road's, mostly), for the next reading.
+            let r_up = (m.c_nm.transpose() * m.z)[2];
+            let v_e = m.speed_g_mps.hypot(PITCH_RESID_SPEED_MPS);
+            a.pitch_resid = (
+                tau,
+                (-r_up / v_e).clamp(-PITCH_RESID_MAX_RAD, PITCH_RESID_MAX_RAD),
+            );
+        }
         // (L.9a) The reading's noise must not enter the dk column or the
         // weight: both would correlate with the residual (errors in
         // variables: a bias of order noise^2 in dk, amplified along the

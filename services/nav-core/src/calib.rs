@@ -62,12 +62,15 @@ pub struct LdvCalibration {
     /// Slip gains through the low-passes over the distances
     /// [`crate::ldv_meas::SLIP_RELAX_M`] rolled, rad per m/s^2 (L.3a).
     pub slip_dist: [f64; 2],
+    /// Pitch centre below O_g, m (L.3f).
+    pub pitch_centre_below: f64,
 }
 
 impl LdvCalibration {
     /// The car states in [`crate::idx::CAR`] order: slip, pitch compliance,
     /// slip mid, roll axis, pitch centre, pitch mid, slip slow, pitch slow,
-    /// roll gain, roll axis right, the two slips over distance.
+    /// roll gain, roll axis right, the two slips over distance, pitch centre
+    /// depth.
     pub fn car_array(&self) -> [f64; crate::idx::N_CAR] {
         [
             self.slip,
@@ -82,6 +85,7 @@ impl LdvCalibration {
             self.roll_axis_right,
             self.slip_dist[0],
             self.slip_dist[1],
+            self.pitch_centre_below,
         ]
     }
 
@@ -122,6 +126,13 @@ pub const ROLL_AXIS_PRIOR: (f64, f64) = (0.25, 0.15);
 /// suspension asymmetry and load move a real car's roll axis sideways by a
 /// few centimetres; the vertical row sees it exactly as it sees `l_bg_x`.
 pub const ROLL_AXIS_RIGHT_SIGMA: f64 = 0.03;
+
+/// Prior of the pitch centre's depth below O_g (mean, 1 sigma), m: the
+/// centre of the body's pitch lies near the ground, 0.0-0.4 m below the
+/// rear-axle centre on the family's cars (docs/ldv-filter.md (L.3f)). It is
+/// seen only through the pitch times the yaw rate, as the part of `l_bg_z`
+/// that (L.3c) separates from the roll axis, so it is a consider state.
+pub const PITCH_CENTRE_BELOW_PRIOR: (f64, f64) = (0.2, 0.15);
 
 /// The prior of the slip basis's five gains (car states).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -172,6 +183,8 @@ pub struct CalibrationSigma {
     /// Roll axis to the right of O_g, m (car states): the spread of real
     /// cars' roll-axis geometry, which the right lever arms are only seen with.
     pub roll_axis_right: f64,
+    /// Pitch centre below O_g, m (car states), eq. (L.3f).
+    pub pitch_centre_below: f64,
 }
 
 impl Default for CalibrationSigma {
@@ -190,6 +203,7 @@ impl Default for CalibrationSigma {
             pitch_centre: 2.0,
             roll_gain: 1.0f64.to_radians(),
             roll_axis_right: ROLL_AXIS_RIGHT_SIGMA,
+            pitch_centre_below: PITCH_CENTRE_BELOW_PRIOR.1,
         }
     }
 }

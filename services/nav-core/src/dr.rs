@@ -133,6 +133,7 @@ impl DeadReckoner {
                         accel_fwd_mps2: 0.0,
                         accel_lat_lp_mps2: [0.0; 4],
                         accel_fwd_lp_mps2: [0.0; 2],
+                        pitch_resid_rad: 0.0,
                     },
                     &self.cal,
                     &self.opt,

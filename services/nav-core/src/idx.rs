@@ -70,6 +70,10 @@ pub const ROLL_AXIS_Y: usize = 32;
 /// m/s^2): the lag of a tyre's relaxation length, shorter the faster the
 /// car, eq. (L.3a).
 pub const SLIP_DIST: Range<usize> = 33..35;
+/// Car state: pitch centre below O_g (m), a consider state, eq. (L.3f):
+/// pitching about it moves O_g forward, which the road's turning carries
+/// sideways.
+pub const PITCH_DEPTH: usize = 35;
 /// The five slip gains of (L.3a) in [`crate::slip_prior`] order: the direct
 /// term, the two time lags, the two lags over distance; their prior is
 /// tied to one physical lag, eq. (L.3d).
@@ -82,30 +86,30 @@ pub const SLIP_GAINS: [usize; 5] = [
 ];
 /// Time state: delay of an LDV reading's window centre behind its stamp at
 /// the start of navigation (s), eq. (L.17).
-pub const DELAY: usize = 35;
+pub const DELAY: usize = 36;
 /// Time state: rate of that delay, the IMU-to-LDV clock rate (s/s), eq. (L.17).
-pub const CLOCK_RATE: usize = 36;
+pub const CLOCK_RATE: usize = 37;
 /// The time states.
-pub const TIME: Range<usize> = 35..37;
+pub const TIME: Range<usize> = 36..38;
 /// IMU states, eq. (L.21)-(L.22): vertical gyro scale factor, yaw rate into
 /// the right and forward gyros, right accelerometer scale factor, forward
 /// specific force into the right accelerometer
 /// ([`crate::imu_scale::ImuScale`] order).
-pub const IMU_SF: Range<usize> = 37..42;
+pub const IMU_SF: Range<usize> = 38..43;
 /// Number of IMU states.
 pub const N_IMU_SF: usize = 5;
 /// Total number of states of the calibration filter: the paper's 23 plus the
-/// twelve car states, the two time states and the five IMU states (an option
+/// thirteen car states, the two time states and the five IMU states (an option
 /// that is off keeps zero variance and no H entries, so the filter is then
 /// the paper's 23-state one).
-pub const N: usize = 42;
+pub const N: usize = 43;
 /// The car states (slip, pitch compliance, slip mid, roll axis, pitch
 /// centre, pitch mid, slip slow, pitch slow, roll gain, roll axis right,
-/// the two slips over distance),
+/// the two slips over distance, pitch centre depth),
 /// [`crate::calib::LdvCalibration::car_array`] order.
-pub const CAR: Range<usize> = 23..35;
+pub const CAR: Range<usize> = 23..36;
 /// Number of car states.
-pub const N_CAR: usize = 12;
+pub const N_CAR: usize = 13;
 /// The 8 calibration states of the paper, in its order.
 pub const CAL: Range<usize> = 15..23;
 /// Number of paper calibration states.

@@ -84,6 +84,7 @@ impl LdvFilterConfig {
         c.nhc_sigma_lat_mps = 0.02;
         c.nhc_sigma_up_mps = 0.02;
         c.prior.roll_axis = 0.0;
+        c.prior.pitch_centre_below = 0.0;
         c
     }
 
@@ -126,6 +127,7 @@ impl Default for LdvFilterConfig {
             zupt_sigma_mps: 2e-3,
             prior: LdvCalibration {
                 roll_axis: crate::calib::ROLL_AXIS_PRIOR.0,
+                pitch_centre_below: crate::calib::PITCH_CENTRE_BELOW_PRIOR.0,
                 ..LdvCalibration::default()
             },
             prior_sigma: CalibrationSigma::default(),

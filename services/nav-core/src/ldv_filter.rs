@@ -96,6 +96,7 @@ impl LdvFilter {
                 set(idx::PITCH_SLOW, s.pitch_lagged);
                 set(idx::ROLL_GAIN, s.roll_gain);
                 set(idx::ROLL_AXIS_Y, s.roll_axis_right);
+                set(idx::PITCH_DEPTH, s.pitch_centre_below);
             }
         }
         if cfg.timing.estimate {
@@ -131,6 +132,9 @@ impl LdvFilter {
         // (L.3e): the roll axis's depth is not estimated; its prior's
         // variance goes into the others' (K.2s).
         kf.consider[idx::ROLL_AXIS] = car && cfg.roll_axis_consider;
+        // (L.3f): nor the pitch centre's depth, seen only as part of what
+        // separates `l_bg_z` from the roll axis.
+        kf.consider[idx::PITCH_DEPTH] = car;
         if cfg.imu.estimate {
             for (i, c) in idx::IMU_SF.zip(cfg.imu.consider) {
                 kf.consider[i] = c;
@@ -325,6 +329,7 @@ impl LdvFilter {
         c.pitch_slow += dx[idx::PITCH_SLOW];
         c.roll_gain += dx[idx::ROLL_GAIN];
         c.roll_axis_right += dx[idx::ROLL_AXIS_Y];
+        c.pitch_centre_below += dx[idx::PITCH_DEPTH];
         for (k, i) in idx::SLIP_DIST.enumerate() {
             c.slip_dist[k] += dx[i];
         }

@@ -59,6 +59,16 @@ pub const PITCH_BASIS_S: [f64; 3] = [0.03, 0.1, 0.3];
 /// 1-2 Hz pitch oscillation (road) out of the squat's input.
 pub const PITCH_INPUT_S: f64 = 0.1;
 
+/// (L.3f) the pitch from the vertical residual `r_up`: `-r_up / v_e`,
+/// `v_e = hypot(v, PITCH_RESID_SPEED_MPS)` (smooth through rest), within
+/// `PITCH_RESID_MAX_RAD`, used by the next reading if it comes within
+/// `PITCH_RESID_MAX_AGE_S`.
+pub const PITCH_RESID_SPEED_MPS: f64 = 1.0;
+/// See [`PITCH_RESID_SPEED_MPS`], rad.
+pub const PITCH_RESID_MAX_RAD: f64 = 0.05;
+/// See [`PITCH_RESID_SPEED_MPS`], s.
+pub const PITCH_RESID_MAX_AGE_S: f64 = 0.05;
+
 /// 3 x N measurement matrix.
 pub type HMat = SMatrix<f64, 3, { idx::N }>;
 
@@ -103,6 +113,10 @@ pub struct MeasInput {
     /// of [`PITCH_BASIS_S`], m/s^2 (inputs), for the lagged pitch of (L.3a)
     /// (the first one is `accel_fwd_mps2` itself).
     pub accel_fwd_lp_mps2: [f64; 2],
+    /// The body's pitch against the road beyond the pitch basis, rad
+    /// (input), from the previous reading's vertical residual, for the
+    /// pitch centre's depth term of (L.3f).
+    pub pitch_resid_rad: f64,
 }
 
 /// Prediction, residual and Jacobian.
@@ -193,15 +207,16 @@ pub fn measure_with(
             let v = y / sf - (w[2] * lx - w[0] * lz);
             let s = if opt.slip_state { cal.slip } else { 0.0 };
             let cp = if opt.pitch_state { cal.pitch_c } else { 0.0 };
-            let (hr, yr, dp, cr) = if opt.car_states {
+            let (hr, yr, dp, cr, hp) = if opt.car_states {
                 (
                     cal.roll_axis,
                     cal.roll_axis_right,
                     cal.pitch_centre,
                     cal.roll_gain,
+                    cal.pitch_centre_below,
                 )
             } else {
-                (0.0, 0.0, 0.0, 0.0)
+                (0.0, 0.0, 0.0, 0.0, 0.0)
             };
             let (af, lp, fp) = (
                 inp.accel_fwd_mps2,
@@ -240,8 +255,12 @@ pub fn measure_with(
             // (L.3f), as it sees the slip velocity in its vertical one.
             let w_rm_m = w - up_m * up_m.dot(&w);
             let c_car = Mat3::new(roll * dp, hr - roll * yr, 0.0, 0.0, 0.0, 0.0, -dp, yr, 0.0);
+            // (L.3f) the body pitched by `theta` about a centre `hp` below O_g
+            // moves O_g forward by `-hp theta`, which the turning carries
+            // sideways: `+hp theta w_z`.
+            let theta = cp * af + theta_lag + inp.pitch_resid_rad;
             let u = Vec3::new(
-                s * v * v * w[2] + v * beta_lag,
+                s * v * v * w[2] + v * beta_lag + hp * theta * w[2],
                 v,
                 v * beta * roll - cp * v * af - v * theta_lag,
             ) + c_car * w_rm_m
@@ -255,7 +274,7 @@ pub fn measure_with(
             );
             let dv_dw = nalgebra::RowVector3::new(lz, 0.0, -lx);
             let mut g_w = a * dv_dw - skew(&cal.l_bg_m);
-            g_w[(0, 2)] += s * v * v;
+            g_w[(0, 2)] += s * v * v + hp * theta;
             g_w[(2, 2)] += s * v * v * roll;
             // The roll-axis and pitch-centre terms are `c_car w_rm_m`;
             // d w_rm_m / dw = I - up up^T, d w_rm_m / d up = -((up . w) I + up w^T).
@@ -273,7 +292,10 @@ pub fn measure_with(
                 h.set_column(idx::SLIP, &(c_nm * Vec3::new(d, 0.0, d * roll)));
             }
             if opt.pitch_state {
-                h.set_column(idx::PITCH_C, &(c_nm * Vec3::new(0.0, 0.0, -v * af)));
+                h.set_column(
+                    idx::PITCH_C,
+                    &(c_nm * Vec3::new(hp * af * w[2], 0.0, -v * af)),
+                );
             }
             if opt.car_states {
                 let col = |x: f64, z: f64| c_nm * Vec3::new(x, 0.0, z);
@@ -287,8 +309,9 @@ pub fn measure_with(
                 h.set_column(idx::ROLL_AXIS_Y, &col(-roll * w_rm_m[1], w_rm_m[1]));
                 h.set_column(idx::ROLL_AXIS, &col(w_rm_m[1], 0.0));
                 h.set_column(idx::PITCH_CTR, &col(roll * w_rm_m[0], -w_rm_m[0]));
-                h.set_column(idx::PITCH_MID, &col(0.0, -v * fp[0]));
-                h.set_column(idx::PITCH_SLOW, &col(0.0, -v * fp[1]));
+                h.set_column(idx::PITCH_MID, &col(hp * fp[0] * w[2], -v * fp[0]));
+                h.set_column(idx::PITCH_SLOW, &col(hp * fp[1] * w[2], -v * fp[1]));
+                h.set_column(idx::PITCH_DEPTH, &col(theta * w[2], 0.0));
             }
             (u, v, a, g_w, g_k)
         }

@@ -54,6 +54,7 @@ pub mod ldv_filter;
 pub mod ldv_meas;
 mod ldv_pair;
 pub mod ldv_time;
+mod low_pass;
 pub mod mech;
 pub mod navigator;
 pub mod navigator_types;

@@ -161,6 +161,7 @@ impl Navigator {
                     lat_dist: LowPasses::new(),
                     fwd_lp: LowPasses::new(),
                     fwd_in: LowPasses::new(),
+                    pitch_resid: (f64::NEG_INFINITY, 0.0),
                     held: None,
                 });
                 self.queue = [None; QUEUE];

@@ -83,15 +83,21 @@ fn realistic_model_is_right_and_honest_across_the_family() {
         ));
     }
     for r in &all {
-        // (L.3e): the roll axis's depth is a consider state, never updated:
-        // it ends at its prior, value and sigma.
-        let (mean, sigma) = nav_core::calib::ROLL_AXIS_PRIOR;
-        let k = idx::ROLL_AXIS - idx::CAR.start;
-        if r.state.cal.roll_axis != mean || (r.state.car_sigma[k] - sigma).abs() > 1e-12 {
-            bad.push(format!(
-                "seed {}: the considered roll axis moved to {} +- {} (L.3e)",
-                r.seed, r.state.cal.roll_axis, r.state.car_sigma[k]
-            ));
+        // (L.3e), (L.3f): the roll axis's and the pitch centre's depths are
+        // consider states, never updated: they end at their priors, value
+        // and sigma.
+        let c = r.state.cal.car_array();
+        for (i, (mean, sigma)) in [
+            (idx::ROLL_AXIS, nav_core::calib::ROLL_AXIS_PRIOR),
+            (idx::PITCH_DEPTH, nav_core::calib::PITCH_CENTRE_BELOW_PRIOR),
+        ] {
+            let k = i - idx::CAR.start;
+            if c[k] != mean || (r.state.car_sigma[k] - sigma).abs() > 1e-12 {
+                bad.push(format!(
+                    "seed {}: considered car state {k} moved to {} +- {} (L.3e), (L.3f)",
+                    r.seed, c[k], r.state.car_sigma[k]
+                ));
+            }
         }
         let moving = r.updates + r.gated;
         if r.gated as f64 > 0.02 * moving as f64 {

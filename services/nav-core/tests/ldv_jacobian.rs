@@ -41,6 +41,7 @@ fn truth(opt: &MeasOptions) -> Truth {
         pitch_centre: if opt.car_states { 1.1 } else { 0.0 },
         roll_gain: if opt.car_states { 0.01 } else { 0.0 },
         roll_axis_right: if opt.car_states { 0.02 } else { 0.0 },
+        pitch_centre_below: if opt.car_states { 0.25 } else { 0.0 },
         slip_dist: if opt.car_states {
             [7e-4, -5e-4]
         } else {
@@ -63,6 +64,7 @@ fn truth(opt: &MeasOptions) -> Truth {
             accel_fwd_mps2: 0.8,
             accel_lat_lp_mps2: [-1.3, 0.7, 0.4, -0.9],
             accel_fwd_lp_mps2: [0.5, 0.2],
+            pitch_resid_rad: 3e-3,
         },
         &cal,
         opt,
@@ -99,6 +101,7 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
     cal.pitch_centre -= dx[idx::PITCH_CTR];
     cal.roll_gain -= dx[idx::ROLL_GAIN];
     cal.roll_axis_right -= dx[idx::ROLL_AXIS_Y];
+    cal.pitch_centre_below -= dx[idx::PITCH_DEPTH];
     for (k, i) in idx::SLIP_DIST.enumerate() {
         cal.slip_dist[k] -= dx[i];
     }
@@ -115,6 +118,7 @@ fn z_of(t: &Truth, dx: &X, opt: &MeasOptions) -> Vec3 {
             accel_fwd_mps2: 0.8,
             accel_lat_lp_mps2: [-1.3, 0.7, 0.4, -0.9],
             accel_fwd_lp_mps2: [0.5, 0.2],
+            pitch_resid_rad: 3e-3,
         },
         &cal,
         opt,
@@ -138,6 +142,7 @@ fn check(opt: MeasOptions) {
             accel_fwd_mps2: 0.8,
             accel_lat_lp_mps2: [-1.3, 0.7, 0.4, -0.9],
             accel_fwd_lp_mps2: [0.5, 0.2],
+            pitch_resid_rad: 3e-3,
         },
         &t.cal,
         &opt,

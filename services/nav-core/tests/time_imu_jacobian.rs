@@ -48,6 +48,7 @@ fn meas_input(w: &InsWindow, y: f64) -> MeasInput {
         accel_fwd_mps2: 0.0,
         accel_lat_lp_mps2: [0.0; 4],
         accel_fwd_lp_mps2: [0.0; 2],
+        pitch_resid_rad: 0.0,
     }
 }
 

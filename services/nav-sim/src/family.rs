@@ -131,7 +131,11 @@ pub fn sim_config_sensors(seed: u64, car: Car, on: Effects, static_s: f64) -> Si
 /// [`mc_prior_sigma`], on top of `base` (the model under test).
 pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
     let n = SimConfig::paper(0);
-    let (roll_axis, roll_gain) = (base.prior.roll_axis, base.prior.roll_gain);
+    let (roll_axis, roll_gain, pitch_centre_below) = (
+        base.prior.roll_axis,
+        base.prior.roll_gain,
+        base.prior.pitch_centre_below,
+    );
     base.prior = LdvCalibration {
         phi_x: n.ldv.phi_x,
         phi_z: n.ldv.phi_z,
@@ -141,6 +145,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         l_mg_z: n.l_mg_m[2],
         roll_axis,
         roll_gain,
+        pitch_centre_below,
         ..LdvCalibration::default()
     };
     let car = base.prior_sigma;
@@ -152,6 +157,7 @@ pub fn with_mc_prior(mut base: LdvFilterConfig) -> LdvFilterConfig {
         },
         roll_gain: car.roll_gain,
         roll_axis_right: car.roll_axis_right,
+        pitch_centre_below: car.pitch_centre_below,
         slip: car.slip,
         slip_lagged: car.slip_lagged,
         slip_dist: car.slip_dist,
