@@ -16,6 +16,7 @@ use crate::ldv_meas::{
     PITCH_RESID_SPEED_MPS, SLIP_BASIS_S, SLIP_RELAX_INPUT_S,
 };
 use crate::ldv_pair::{Group, Held, Reading};
+use crate::ldv_screen::Screen;
 pub(crate) use crate::low_pass::LowPasses;
 use crate::mech::Strapdown;
 use crate::navigator::{CompensatedVelocity, LdvSample};
@@ -48,6 +49,8 @@ pub(crate) struct Aided {
     /// The body's pitch against the road beyond the pitch basis, from the
     /// last reading's vertical residual, rad, and that reading's time (L.3f).
     pub(crate) pitch_resid: (f64, f64),
+    /// The outlier screen of readings fused in groups (L.15c).
+    pub(crate) screen: Screen,
 }
 
 /// Whether a reading can be used now.
@@ -219,6 +222,7 @@ impl Aided {
             sigma_speed_mps: sig_fwd,
         };
         let (dx, outcome) = if l.speed_mps.abs() < min_speed {
+            a.screen.reset();
             if a.det.is_stationary() {
                 // (L.15a) zero-velocity update against the reading, not
                 // against zero: a car that the detector calls stationary
@@ -237,6 +241,16 @@ impl Aided {
                 (None, LdvOutcome::Slow)
             }
         } else {
+            if a.filt.cfg.readings_per_update > 1 {
+                // (L.15c) an outlier is left out alone, not diluted into
+                // its group's mean.
+                let r_fwd = (m.c_nm.transpose() * m.z)[1];
+                let h_fwd = (m.c_nm.column(1).transpose() * m.h).transpose();
+                if let Some(nis) = a.screen.check(tau, r_fwd, &h_fwd, sig_fwd) {
+                    a.filt.counters.rejected += 1;
+                    return LdvOutcome::Gated { nis };
+                }
+            }
             let one = Reading {
                 tau_s: tau,
                 t_s: l.t_s,
@@ -377,5 +391,6 @@ impl Aided {
         );
         self.bias_g_b += dbg;
         self.bias_a_b += dx.fixed_rows::<3>(idx::at(idx::BA));
+        self.screen.feedback(dx);
     }
 }

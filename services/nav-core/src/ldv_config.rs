@@ -177,7 +177,8 @@ pub enum LdvOutcome {
         /// Its NIS.
         nis: f64,
     },
-    /// Rejected by the NIS gate.
+    /// Rejected by the NIS gate (or left out by the outlier screen, its NIS
+    /// the jump's normalised square, (L.15c)).
     Gated {
         /// Its NIS.
         nis: f64,
@@ -204,7 +205,7 @@ pub struct LdvCounters {
     /// Readings used in LDV/NHC updates applied (two per update when
     /// readings are fused in pairs, (L.15b)).
     pub updates: u64,
-    /// Readings rejected by the gate.
+    /// Readings rejected by the gate or left out by the outlier screen (L.15c).
     pub rejected: u64,
     /// Too slow to use.
     pub slow: u64,

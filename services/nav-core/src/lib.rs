@@ -53,6 +53,7 @@ pub mod ldv_config;
 pub mod ldv_filter;
 pub mod ldv_meas;
 mod ldv_pair;
+mod ldv_screen;
 pub mod ldv_time;
 mod low_pass;
 pub mod mech;

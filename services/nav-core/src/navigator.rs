@@ -141,9 +141,8 @@ impl Navigator {
             if let Some((sd, p15)) = self.ins.aligned() {
                 let st = self.ins.state();
                 let mut filt = LdvFilter::new(&p15, self.cfg.ldv);
-                // (L.17) the delay's prior describes the two stamp clocks at
-                // the first sample: their rate drifts them apart from there,
-                // over the static alignment too.
+                // (L.17) the delay's prior describes the two stamp clocks at the first
+                // sample: their rate drifts them apart from there, over the alignment too.
                 filt.clock.t_ref_s = self.first_t_s.unwrap_or(sd.state().t_s);
                 let mut hist = std::mem::replace(&mut self.spare_hist, History::none());
                 hist.restart(sd.state());
@@ -162,6 +161,7 @@ impl Navigator {
                     fwd_lp: LowPasses::new(),
                     fwd_in: LowPasses::new(),
                     pitch_resid: (f64::NEG_INFINITY, 0.0),
+                    screen: Default::default(),
                     held: None,
                 });
                 self.queue = [None; QUEUE];

@@ -73,6 +73,18 @@ fn main() {
         cfg.l_bg_m = nav_core::Vec3::zeros();
         cfg.l_mg_m = nav_core::Vec3::zeros();
     }
+    if let Some(w) = what.split(',').find(|w| w.starts_with("outliers=")) {
+        // outliers=PROB/SIZE_MPS: the LDV's outliers (random sign), with
+        // dropouts of 3 s every 120 s from 400 s (the beam losing the road).
+        let (p, m) = w[9..].split_once('/').expect("outliers=PROB/SIZE_MPS");
+        cfg.ldv_faults = nav_sim::LdvFaults {
+            first_dropout_s: 400.0,
+            dropout_every_s: 120.0,
+            dropout_len_s: 3.0,
+            outlier_prob: p.parse().expect("PROB"),
+            outlier_mps: m.parse().expect("SIZE_MPS"),
+        };
+    }
     if what.contains("nobias") {
         cfg.imu.gyro_bias_b = Default::default();
         cfg.imu.accel_bias_b = Default::default();
@@ -153,7 +165,11 @@ fn main() {
         r.sigma[4] * 1e3,
         z.join(" ")
     );
-    println!("dk err {:+.3e} sigma {:.3e}", r.err[2], r.sigma[2]);
+    let cn = nav.state().counters;
+    println!(
+        "dk err {:+.3e} sigma {:.3e} | readings {} gated {} lockouts {}",
+        r.err[2], r.sigma[2], cn.updates, cn.rejected, cn.lockouts
+    );
     println!(
         "l_bg_x err {:+.1} mm sigma {:.1} mm; l_bg_z err {:+.1} sigma {:.1} mm",
         r.err[3] * 1e3,
