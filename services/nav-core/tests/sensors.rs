@@ -2,7 +2,8 @@
 //! docs/ldv-filter.md "Real sensors and clocks"): each effect alone on the
 //! ideal car (engine and road vibration of the IMU case, sways while
 //! aligning, IMU scale factors and non-orthogonality, Gauss-Markov bias
-//! drift, LDV window and latency, IMU crystal with counter stamps), and all
+//! drift, LDV window and latency, IMU crystal with counter stamps, LDV
+//! dropouts and outliers), and all
 //! of them together on ideal and on realistic cars; every parameter drawn
 //! per seed from its range, seeds fixed. Rules: dk, phi_x, phi_z, l_bg_y and
 //! l_mg_x - l_bg_x inside 2x the tight bounds (dk's widened by the run's
@@ -31,14 +32,15 @@ fn alone(i: u64) -> Effects {
         2 => e.imu_errors = true,
         3 => e.drift = true,
         4 => e.ldv_timing = true,
-        _ => e.clock = true,
+        5 => e.clock = true,
+        _ => e.ldv_faults = true,
     }
     e
 }
 
 #[test]
 fn real_sensors_each_alone_and_all_together() {
-    let jobs: Vec<(u64, Car, Effects)> = (0..18)
+    let jobs: Vec<(u64, Car, Effects)> = (0..21)
         .map(|i| (3100 + i, Car::Ideal, alone(i / 3)))
         .chain((0..6).map(|i| (3200 + i, Car::Ideal, Effects::ALL)))
         .chain((0..6).map(|i| (3300 + i, Car::Realistic, Effects::ALL)))

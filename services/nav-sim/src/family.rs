@@ -124,6 +124,9 @@ pub fn sim_config(seed: u64, car: Car) -> SimConfig {
 pub fn sim_config_sensors(seed: u64, car: Car, on: Effects, static_s: f64) -> SimConfig {
     let mut cfg = sim_config(seed, car);
     cfg.realism = SensorRealism::draw(seed, on, static_s);
+    if on.ldv_faults {
+        cfg.ldv_faults = SensorRealism::draw_ldv_faults(seed, static_s);
+    }
     cfg
 }
 

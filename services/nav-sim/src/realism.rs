@@ -30,6 +30,8 @@ pub struct Effects {
     pub ldv_timing: bool,
     /// IMU crystal off the LDV clock, device-counter stamps (T.21).
     pub clock: bool,
+    /// LDV dropouts and outliers (T.22).
+    pub ldv_faults: bool,
 }
 
 impl Effects {
@@ -41,6 +43,7 @@ impl Effects {
         drift: true,
         ldv_timing: true,
         clock: true,
+        ldv_faults: true,
     };
     /// None (the ideal sensors).
     pub const NONE: Self = Self {
@@ -50,10 +53,11 @@ impl Effects {
         drift: false,
         ldv_timing: false,
         clock: false,
+        ldv_faults: false,
     };
 
     /// Parse `none`, `all` or a comma list of `vibration, sways, imu, drift,
-    /// ldv, clock`.
+    /// ldv, clock, faults`.
     pub fn parse(s: &str) -> Option<Self> {
         let mut e = Self::NONE;
         for w in s.split(',') {
@@ -66,6 +70,7 @@ impl Effects {
                 "drift" => e.drift = true,
                 "ldv" => e.ldv_timing = true,
                 "clock" => e.clock = true,
+                "faults" => e.ldv_faults = true,
                 _ => return None,
             }
         }
@@ -232,6 +237,21 @@ impl SensorRealism {
             s.imu_clock_offset_s = r.gen_range(-0.01..0.01);
         }
         s
+    }
+
+    /// The LDV's faults for this seed (T.22), from their own random stream
+    /// (the other effects' draws do not move): dropouts of 0.2-3 s every
+    /// 60-240 s from 30-120 s after the static `static_s`, outliers of
+    /// random sign on 0.05-0.5 % of the moving readings, 0.2-1 m/s.
+    pub fn draw_ldv_faults(seed: u64, static_s: f64) -> crate::LdvFaults {
+        let mut r = ChaCha8Rng::seed_from_u64(seed ^ 0x4641_554c);
+        crate::LdvFaults {
+            first_dropout_s: static_s + r.gen_range(30.0..120.0),
+            dropout_every_s: r.gen_range(60.0..240.0),
+            dropout_len_s: r.gen_range(0.2..3.0),
+            outlier_prob: r.gen_range(5e-4..5e-3),
+            outlier_mps: r.gen_range(0.2..1.0),
+        }
     }
 
     /// True time of IMU sample `k` of nominal period `dt` (counter ticks).
