@@ -157,6 +157,7 @@ pub fn calibration_json(
         },
         "updates": st.counters.updates,
         "rejected": st.counters.rejected,
+        "screened": st.counters.screened,
         "covariance": cov,
     });
     if slip_state {
@@ -262,7 +263,7 @@ pub fn run(a: &Args) -> Result<()> {
     plots::convergence(&png, &series).with_context(|| format!("plotting {}", png.display()))?;
 
     let duration = imu.last().map_or(0.0, |s| s.t_s) - imu.first().map_or(0.0, |s| s.t_s);
-    println!("calibration ({}), {} LDV readings used in updates, {} gated, {} zero-velocity updates, {} IMU / {} LDV samples rejected", a.model.name(), st.counters.updates, st.counters.rejected, st.counters.zupts, errs.imu, errs.ldv);
+    println!("calibration ({}), {} LDV readings used in updates, {} gated ({} of them outliers left out alone, (L.15c)), {} zero-velocity updates, {} IMU / {} LDV samples rejected", a.model.name(), st.counters.updates, st.counters.rejected, st.counters.screened, st.counters.zupts, errs.imu, errs.ldv);
     print_table(&st);
     if cfg.ldv.meas.car_states {
         crate::diagnostics::print_diagnostics(&st);

@@ -72,6 +72,7 @@ fn simulate_calibrate_deadreckon_on_gzip_files() {
             "converged",
             "updates",
             "rejected",
+            "screened",
             "covariance",
             "slip_deg_per_mps2"
         ]

@@ -186,11 +186,11 @@ impl Aided {
         if meas.car_states {
             // (L.3f) the vertical residual over the speed is pitch the basis
             // does not explain (the road's, mostly), for the next reading.
-            let r_up = (m.c_nm.transpose() * m.z)[2];
+            let r_up_m = (m.c_nm.transpose() * m.z)[2];
             let v_e = m.speed_g_mps.hypot(PITCH_RESID_SPEED_MPS);
             a.pitch_resid = (
                 tau,
-                (-r_up / v_e).clamp(-PITCH_RESID_MAX_RAD, PITCH_RESID_MAX_RAD),
+                (-r_up_m / v_e).clamp(-PITCH_RESID_MAX_RAD, PITCH_RESID_MAX_RAD),
             );
         }
         // (L.9a) The reading's noise must not enter the dk column or the
@@ -244,10 +244,11 @@ impl Aided {
             if a.filt.cfg.readings_per_update > 1 {
                 // (L.15c) an outlier is left out alone, not diluted into
                 // its group's mean.
-                let r_fwd = (m.c_nm.transpose() * m.z)[1];
-                let h_fwd = (m.c_nm.column(1).transpose() * m.h).transpose();
-                if let Some(nis) = a.screen.check(tau, r_fwd, &h_fwd, sig_fwd) {
+                let r_fwd_m = (m.c_nm.transpose() * m.z)[1];
+                let h_fwd_m = (m.c_nm.column(1).transpose() * m.h).transpose();
+                if let Some(nis) = a.screen.check(tau, r_fwd_m, &h_fwd_m, sig_fwd) {
                     a.filt.counters.rejected += 1;
+                    a.filt.counters.screened += 1;
                     return LdvOutcome::Gated { nis };
                 }
             }

@@ -207,6 +207,8 @@ pub struct LdvCounters {
     pub updates: u64,
     /// Readings rejected by the gate or left out by the outlier screen (L.15c).
     pub rejected: u64,
+    /// Of those, the readings left out by the outlier screen (L.15c).
+    pub screened: u64,
     /// Too slow to use.
     pub slow: u64,
     /// Zero-velocity updates.

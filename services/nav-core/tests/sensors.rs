@@ -93,6 +93,14 @@ fn real_sensors_each_alone_and_all_together() {
                 ));
             }
         }
+        // (L.15c): the LDV's outliers are left out one by one.
+        let c = r.state.counters;
+        if on.ldv_faults && (c.screened == 0 || c.screened > c.rejected) {
+            bad.push(format!(
+                "seed {}: {} of {} rejected readings screened with LDV faults (L.15c)",
+                r.seed, c.screened, c.rejected
+            ));
+        }
         if on.vibration && r.zupts == 0 {
             bad.push(format!("seed {}: no ZUPT with the engine idling", r.seed));
         }

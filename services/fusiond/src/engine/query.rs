@@ -98,6 +98,7 @@ pub(super) fn add_counters(a: &LdvCounters, b: &LdvCounters) -> LdvCounters {
     LdvCounters {
         updates: a.updates + b.updates,
         rejected: a.rejected + b.rejected,
+        screened: a.screened + b.screened,
         slow: a.slow + b.slow,
         zupts: a.zupts + b.zupts,
         lockouts: a.lockouts + b.lockouts,
