@@ -117,6 +117,9 @@ pub struct RowNoiseReport {
     pub ar: [[f64; MAX_ORDER]; 3],
     /// Order of that model (0: no row whitened).
     pub ar_order: usize,
+    /// Each row's factor at each block length of (L.10b), (L.10f) (0 while
+    /// too few blocks are in); [`RowNoiseReport::factor`] is the largest.
+    pub scale_factor: [[f64; SCALES]; 3],
 }
 
 impl RowNoiseReport {
@@ -276,6 +279,13 @@ impl RowNoise {
             blocks: self.scales[1].closed(),
             ar: [[0.0; MAX_ORDER]; 3],
             ar_order: 0,
+            scale_factor: std::array::from_fn(|i| {
+                std::array::from_fn(|k| {
+                    self.scales[k]
+                        .ratio(i, self.var_c[i], self.cfg.min_blocks)
+                        .unwrap_or(0.0)
+                })
+            }),
         }
     }
 }

@@ -182,4 +182,9 @@ fn main() {
         r.state.cal.car_array(),
         r.state.car_sigma
     );
+    let rn = r.state.row_noise;
+    println!(
+        "rows factor {:.2?}, per block length (0.25, 1, 8 s) {:.2?}",
+        rn.factor, rn.scale_factor
+    );
 }
