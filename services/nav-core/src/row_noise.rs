@@ -33,8 +33,10 @@ pub struct RowNoiseConfig {
     pub window_s: f64,
     /// Block lengths of the batch means, s (L.10b), (L.10f): 0.25 s for the
     /// suspension's 1-2 Hz (the band of the roll- and pitch-rate
-    /// regressors), 1 s for the seconds of a slip transient, 8 s for a
-    /// manoeuvre.
+    /// regressors), 1 s for the seconds of a slip transient, 3 s for a
+    /// turn (|f| < 0.33 Hz: the yaw rate of l_bg_y and the slip gains; 8 s
+    /// until 2026-12-22, whose density below 0.13 Hz made l_bg_y
+    /// conservative, docs/ldv-filter.md (L.10f)).
     pub block_s: [f64; SCALES],
     /// Memory of each length's block averages, s.
     pub block_window_s: [f64; SCALES],
@@ -80,7 +82,7 @@ impl Default for RowNoiseConfig {
         Self {
             enabled: true,
             window_s: 120.0,
-            block_s: [0.25, 1.0, 8.0],
+            block_s: [0.25, 1.0, 3.0],
             block_window_s: [120.0, 120.0, 400.0],
             max_factor: 1000.0,
             max_sigma_ratio: [f64::INFINITY, 2.0, f64::INFINITY],

@@ -323,7 +323,8 @@ fn the_measured_noise_may_go_below_the_configured_down_to_the_floor() {
 
 /// (L.10e) the prior is worth `prior_blocks` blocks of the factor, not of
 /// the power: a row six times quieter than its configured sigma sheds it
-/// as a noisy one does. After 600 s its 8 s factor is under 2; weighed as a
+/// as a noisy one does. After 600 s its longest blocks' factor is under 2
+/// (it was so for the 8 s blocks before the 3 s ones, too); weighed as a
 /// power (the prior's `10 sigma_c^2` against the car's `sigma_c^2 / 36`)
 /// it was 7.96.
 #[test]

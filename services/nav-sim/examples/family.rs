@@ -111,6 +111,15 @@ fn main() {
         // priorblocks N: that prior's weight in blocks of each length (L.10e).
         base.row_noise.prior_blocks = n;
     }
+    let scales = get("scales", "");
+    if !scales.is_empty() {
+        // scales A,B,C: the block lengths of (L.10b), s.
+        let v: Vec<f64> = scales
+            .split(',')
+            .map(|x| x.parse().expect("scales A,B,C"))
+            .collect();
+        base.row_noise.block_s = [v[0], v[1], v[2]];
+    }
     if let Ok(n) = get("per", "").parse::<u32>() {
         base.readings_per_update = n;
     }
@@ -165,7 +174,7 @@ fn main() {
                     "    rows white {:.4?} m/s factor {:.1?} nis {:.2?} ar {:.2?} | car states {:?} +/- {:?}",
                     rn.white_sigma_mps, rn.factor, rn.mean_nis_row, &rn.ar.map(|a| a[..rn.ar_order].to_vec()), c, cs
                 );
-                println!("    rows' factor per block length (0.25, 1, 8 s) {:.2?}", rn.scale_factor);
+                println!("    rows' factor per block length (0.25, 1, 3 s) {:.2?}", rn.scale_factor);
                 out.lock().unwrap().push(r);
             });
         }

@@ -184,7 +184,7 @@ fn main() {
     );
     let rn = r.state.row_noise;
     println!(
-        "rows factor {:.2?}, per block length (0.25, 1, 8 s) {:.2?}",
+        "rows factor {:.2?}, per block length (0.25, 1, 3 s) {:.2?}",
         rn.factor, rn.scale_factor
     );
 }
