@@ -174,7 +174,7 @@ fn main() {
                     "    rows white {:.4?} m/s factor {:.1?} nis {:.2?} ar {:.2?} | car states {:?} +/- {:?}",
                     rn.white_sigma_mps, rn.factor, rn.mean_nis_row, &rn.ar.map(|a| a[..rn.ar_order].to_vec()), c, cs
                 );
-                println!("    rows' factor per block length (0.25, 1, 3 s) {:.2?}", rn.scale_factor);
+                println!("    rows' factor per block length {:?} s: {:.2?}", base.row_noise.block_s, rn.scale_factor);
                 out.lock().unwrap().push(r);
             });
         }

@@ -184,7 +184,9 @@ fn main() {
     );
     let rn = r.state.row_noise;
     println!(
-        "rows factor {:.2?}, per block length (0.25, 1, 3 s) {:.2?}",
-        rn.factor, rn.scale_factor
+        "rows factor {:.2?}, per block length {:?} s: {:.2?}",
+        rn.factor,
+        nav_core::row_noise::RowNoiseConfig::default().block_s,
+        rn.scale_factor
     );
 }
