@@ -39,6 +39,7 @@ pub fn diagnostics_json(st: &NavigatorState) -> serde_json::Value {
                 "row": ROWS[i],
                 "white_sigma_mps": r.white_sigma_mps[i],
                 "correlation_factor": r.factor[i],
+                "factor_per_block": r.scale_factor[i],
                 "mean_nis": r.mean_nis_row[i],
                 "power_ratio": r.power_ratio[i],
                 "ar": &r.ar[i][..r.ar_order],
@@ -132,6 +133,20 @@ pub fn print_diagnostics(st: &NavigatorState) {
             ROWS[i], r.white_sigma_mps[i], r.factor[i], r.mean_nis_row[i], r.power_ratio[i], ar.join(" ")
         );
     }
+    let per_block: Vec<String> = (0..3)
+        .map(|i| {
+            let f: Vec<String> = r.scale_factor[i]
+                .iter()
+                .map(|f| format!("{f:.2}"))
+                .collect();
+            format!("{} [{}]", ROWS[i], f.join(" "))
+        })
+        .collect();
+    println!(
+        "  correlation factor per block length {:?} s (L.10f), the largest applies: {}",
+        r.block_s,
+        per_block.join(", ")
+    );
     println!(
         "  gated {:.2} % of the moving readings{}",
         100.0 * gated_fraction(st),

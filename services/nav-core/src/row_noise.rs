@@ -122,6 +122,8 @@ pub struct RowNoiseReport {
     /// Each row's factor at each block length of (L.10b), (L.10f) (0 while
     /// too few blocks are in); [`RowNoiseReport::factor`] is the largest.
     pub scale_factor: [[f64; SCALES]; 3],
+    /// The block lengths of `scale_factor`, s.
+    pub block_s: [f64; SCALES],
 }
 
 impl RowNoiseReport {
@@ -281,6 +283,7 @@ impl RowNoise {
             blocks: self.scales[1].closed(),
             ar: [[0.0; MAX_ORDER]; 3],
             ar_order: 0,
+            block_s: self.cfg.block_s,
             scale_factor: std::array::from_fn(|i| {
                 std::array::from_fn(|k| {
                     self.scales[k]

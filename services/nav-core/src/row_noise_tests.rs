@@ -34,6 +34,35 @@ fn factor_of(tau: f64) -> f64 {
     rep.factor[0]
 }
 
+/// The report's factor per block length (L.10f): the row's factor is the
+/// largest of them (at least 1), the lengths those configured.
+#[test]
+fn the_rows_factor_is_the_largest_of_its_block_lengths() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let cfg = RowNoiseConfig::default();
+    let mut rn = RowNoise::new(cfg, [0.012; 3]);
+    let rho: f64 = (-0.02f64 / 0.5).exp();
+    let mut x = 0.0;
+    for k in 0..60_000u32 {
+        let g: f64 = StandardNormal.sample(&mut rng);
+        x = rho * x + (1.0 - rho * rho).sqrt() * 0.01 * g;
+        rn.push(
+            f64::from(k) * 0.02,
+            &[x, 0.002 * g, x],
+            &[0.0; 3],
+            &[2e-4; 3],
+        );
+    }
+    let rep = rn.report();
+    assert_eq!(rep.block_s, cfg.block_s);
+    for i in 0..3 {
+        let largest = rep.scale_factor[i].iter().fold(1.0f64, |a, &b| a.max(b));
+        assert!(rep.scale_factor[i].iter().all(|&f| f > 0.0), "{rep:?}");
+        assert_eq!(rep.factor[i], largest.min(cfg.max_factor), "row {i}");
+    }
+    assert!(rep.factor[0] > 3.0, "a correlated row: {rep:?}");
+}
+
 #[test]
 fn white_residuals_give_factor_one_and_correlated_the_integrated_time() {
     assert!((factor_of(0.0) - 1.0).abs() < 0.2);
